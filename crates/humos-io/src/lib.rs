@@ -1,0 +1,91 @@
+//! # humos-io
+//!
+//! Loaders that turn files into [`humos_core::Motion`]s (FORMATS.md). Every
+//! error names the file, the field and what was expected; nothing here
+//! panics on user data, and no loader returns NaN-filled motions.
+//!
+//! | format | module |
+//! |---|---|
+//! | npz vertex sequences | [`vertex_npz`] |
+//! | the HUMOS authors' part JSON `{part: [vertex ids]}` | [`segmentation_json`] |
+//!
+//! ```no_run
+//! let loaded = humos_io::load_motion("walk.npz".as_ref(), &humos_io::LoadOptions::default())?;
+//! println!("{} frames at {} fps", loaded.motion.frame_count(), loaded.motion.fps());
+//! # Ok::<(), humos_io::LoadError>(())
+//! ```
+#![deny(missing_docs)]
+
+mod error;
+mod npy;
+pub mod segmentation_json;
+pub mod vertex_npz;
+
+use std::path::Path;
+
+pub use error::{LoadError, LoadErrorKind};
+use humos_core::Motion;
+
+/// The vertical axis of a source.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum UpAxis {
+    /// Already z up (canonical).
+    Z,
+    /// y up: rotated into z up at load by +90 degrees about x,
+    /// (x, y, z) -> (x, -z, y).
+    Y,
+}
+
+impl UpAxis {
+    /// Rotates one point of this axis convention into the canonical z-up frame.
+    pub fn to_z_up(self, [x, y, z]: [f32; 3]) -> [f32; 3] {
+        match self {
+            UpAxis::Z => [x, y, z],
+            UpAxis::Y => [x, -z, y],
+        }
+    }
+}
+
+/// What the user tells a loader.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct LoadOptions {
+    /// Frame rate of files that do not record one (frames per second).
+    pub input_fps: Option<f64>,
+    /// Overrides the file's up axis.
+    pub up: Option<UpAxis>,
+}
+
+/// A loaded motion with what the loader did to it.
+#[derive(Debug, Clone)]
+pub struct LoadedMotion {
+    /// The motion, canonical frame (z up, metres).
+    pub motion: Motion,
+    /// The source's up axis (a y-up source was rotated at load).
+    pub up: UpAxis,
+    /// Things the user should know (e.g. a segmentation that was derived).
+    pub notes: Vec<String>,
+}
+
+/// Loads any supported motion file, chosen by its extension.
+///
+/// # Errors
+/// An unreadable file, an unknown extension, or content the format's loader
+/// rejects; the error names the file.
+pub fn load_motion(path: &Path, options: &LoadOptions) -> Result<LoadedMotion, LoadError> {
+    let extension = path
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase);
+    match extension.as_deref() {
+        Some("npz") => vertex_npz::load(path, options),
+        _ => Err(LoadError::new(
+            path,
+            LoadErrorKind::UnknownFormat {
+                extension: extension.unwrap_or_default(),
+            },
+        )),
+    }
+}
+
+/// The file extensions [`load_motion`] reads.
+pub const SUPPORTED_EXTENSIONS: &[&str] = &["npz"];
