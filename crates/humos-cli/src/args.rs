@@ -1,0 +1,187 @@
+//! The command line as clap sees it: one struct per command, with option
+//! groups that later commands (`humos compare`, `humos body`) can flatten in
+//! too. Parsing and range checks only; nothing here reads a file.
+
+use std::path::PathBuf;
+
+use clap::builder::{PossibleValuesParser, TypedValueParser};
+use clap::{Args, Parser, Subcommand, ValueEnum};
+use humos_core::Protocol;
+
+/// Scores the physical plausibility of human motion (HUMOS, ECCV 2024):
+/// ground penetration, floating, foot skating, dynamic stability.
+#[derive(Debug, Parser)]
+#[command(name = "humos", version, about, long_about = None)]
+pub struct Cli {
+    /// What to do.
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+/// The subcommands.
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Score motion files: penetrate, float, skate, dynamic stability, BoS
+    /// distance and L_dyn per file, plus a pooled aggregate.
+    Eval(EvalArgs),
+}
+
+/// `humos eval FILE...`.
+#[derive(Debug, Args)]
+pub struct EvalArgs {
+    /// Motion files to score (npz vertex sequences); scored in parallel,
+    /// reported in the order given.
+    #[arg(value_name = "FILE", required = true)]
+    pub files: Vec<PathBuf>,
+
+    /// Output on stdout: a table for people, or one JSON document.
+    #[arg(long, value_enum, default_value_t = OutputFormat::Table)]
+    pub format: OutputFormat,
+
+    /// Frame rate of files that do not record one (frames per second).
+    /// Files with an `fps` field keep their own.
+    #[arg(long, value_name = "FPS", allow_negative_numbers = true, value_parser = positive_finite)]
+    pub input_fps: Option<f64>,
+
+    /// The metric protocol and its parameters.
+    #[command(flatten)]
+    pub protocol: ProtocolArgs,
+}
+
+/// What `--format` accepts.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum OutputFormat {
+    /// An aligned table, one row per file and an aggregate row.
+    Table,
+    /// One JSON document (schema in the README).
+    Json,
+}
+
+/// A protocol preset and the parameter overrides a researcher reaches for.
+/// Every override defaults to the preset's value (METRICS.md).
+#[derive(Debug, Args)]
+#[command(next_help_heading = "Protocol")]
+pub struct ProtocolArgs {
+    /// Metric protocol: `humos` reproduces the HUMOS authors' code (20 fps,
+    /// ZMP denominator g - a_z + 1e-6, part caps one triangle short);
+    /// `exact` fixes those quirks (source rate, g + a_z, closed caps).
+    #[arg(
+        long,
+        value_name = "NAME",
+        default_value = "humos",
+        ignore_case = true,
+        value_parser = protocol_preset()
+    )]
+    pub protocol: Protocol,
+
+    /// Evaluate at this rate (frames per second) [default: 20 for humos,
+    /// the source rate for exact]. A whole divisor of the source rate keeps
+    /// every k-th frame; any other rate interpolates linearly.
+    #[arg(long, value_name = "FPS", allow_negative_numbers = true, value_parser = positive_finite)]
+    pub fps: Option<f64>,
+
+    /// Total body mass m in kg [default: 72.4].
+    #[arg(long, value_name = "KG", allow_negative_numbers = true, value_parser = positive_finite)]
+    pub mass_kg: Option<f64>,
+
+    /// Gravity g in m/s^2 [default: 9.8].
+    #[arg(long, value_name = "M_S2", allow_negative_numbers = true, value_parser = positive_finite)]
+    pub gravity: Option<f64>,
+
+    /// Pressure slope below the ground, alpha, in 1/m [default: 100].
+    #[arg(long, value_name = "PER_M", allow_negative_numbers = true, value_parser = non_negative_finite)]
+    pub pressure_alpha: Option<f64>,
+
+    /// Pressure decay above the ground, gamma, in 1/m [default: 30, the
+    /// authors' code; IPMAN and the supplementary text use 10].
+    #[arg(long, value_name = "PER_M", allow_negative_numbers = true, value_parser = positive_finite)]
+    pub pressure_gamma: Option<f64>,
+
+    /// Number of surface points of the pressure field, N_p [default: 20000].
+    #[arg(long, value_name = "N", allow_negative_numbers = true, value_parser = at_least_one)]
+    pub pressure_points: Option<usize>,
+
+    /// Seed of the pressure-point sampling (ChaCha8) [default: 310668775251,
+    /// "HUMOS" in ASCII]. Any fixed seed gives reproducible numbers.
+    #[arg(long, value_name = "SEED", allow_negative_numbers = true)]
+    pub seed: Option<u64>,
+}
+
+/// Accepts a preset name (`humos`, `exact`) and yields its [`Protocol`];
+/// clap reports any other name, with the possible values, and exits with 2.
+fn protocol_preset() -> impl TypedValueParser<Value = Protocol> {
+    PossibleValuesParser::new(Protocol::PRESETS).try_map(|name| Protocol::from_name(&name))
+}
+
+/// A finite number greater than zero.
+fn positive_finite(text: &str) -> Result<f64, String> {
+    let value = parse_f64(text)?;
+    if value > 0.0 {
+        Ok(value)
+    } else {
+        Err(format!("{text} is not greater than zero"))
+    }
+}
+
+/// A finite number, zero or greater.
+fn non_negative_finite(text: &str) -> Result<f64, String> {
+    let value = parse_f64(text)?;
+    if value >= 0.0 {
+        Ok(value)
+    } else {
+        Err(format!("{text} is negative"))
+    }
+}
+
+/// A finite floating-point number.
+fn parse_f64(text: &str) -> Result<f64, String> {
+    let value: f64 = text
+        .trim()
+        .parse()
+        .map_err(|_| format!("{text:?} is not a number"))?;
+    if value.is_finite() {
+        Ok(value)
+    } else {
+        Err(format!("{text} is not finite"))
+    }
+}
+
+/// A whole number of at least one.
+fn at_least_one(text: &str) -> Result<usize, String> {
+    match text.trim().parse::<usize>() {
+        Ok(0) => Err("must be at least 1".into()),
+        Ok(n) => Ok(n),
+        Err(_) => Err(format!("{text:?} is not a whole number")),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_command_line_is_well_formed() {
+        use clap::CommandFactory;
+        Cli::command().debug_assert();
+    }
+
+    #[test]
+    fn number_parsers_reject_what_the_physics_cannot_use() {
+        assert_eq!(positive_finite("20"), Ok(20.0));
+        assert!(positive_finite("0").is_err());
+        assert!(positive_finite("-3").is_err());
+        assert!(positive_finite("nan").is_err());
+        assert!(positive_finite("inf").is_err());
+        assert!(positive_finite("fast").is_err());
+        assert_eq!(non_negative_finite("0"), Ok(0.0));
+        assert!(non_negative_finite("-0.5").is_err());
+        assert_eq!(at_least_one("5"), Ok(5));
+        assert!(at_least_one("0").is_err());
+        assert!(at_least_one("1.5").is_err());
+    }
+
+    #[test]
+    fn the_seed_in_the_help_is_the_core_default() {
+        assert_eq!(humos_core::protocol::DEFAULT_PRESSURE_SEED, 310_668_775_251);
+    }
+}

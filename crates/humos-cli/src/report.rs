@@ -1,0 +1,120 @@
+//! What a batch evaluation hands to the printers: per file either the
+//! numbers or the error, in input order, and the pooled aggregate. Plain
+//! data, independent of the output format.
+
+use humos_core::result::SequenceStats;
+use humos_core::{DatasetAggregate, Protocol, SequenceResult, TableMetrics};
+
+/// The outcome of one batch.
+#[derive(Debug)]
+pub struct Report {
+    /// The protocol every file was scored under (overrides applied).
+    pub protocol: Protocol,
+    /// One entry per input file, in the order given.
+    pub files: Vec<FileReport>,
+    /// The metrics pooled over every scored file's frames (METRICS.md 7);
+    /// `None` when no file was scored.
+    pub aggregate: Option<DatasetAggregate>,
+}
+
+/// One input file and what became of it.
+#[derive(Debug)]
+pub struct FileReport {
+    /// The file as the user named it.
+    pub file: String,
+    /// Its numbers, or why there are none.
+    pub outcome: Result<Scored, Failure>,
+}
+
+/// The numbers of one scored file (the per-frame series are dropped early,
+/// so a long batch holds only these).
+#[derive(Debug, Clone)]
+pub struct Scored {
+    /// Evaluated frames T.
+    pub frames: usize,
+    /// Evaluation rate (frames per second).
+    pub fps: f64,
+    /// The file's own rate (frames per second).
+    pub source_fps: f64,
+    /// The table metrics.
+    pub metrics: TableMetrics,
+    /// The sums behind them, for the aggregate.
+    pub stats: SequenceStats,
+    /// Evaluation warnings (e.g. skate undefined without foot joints).
+    pub warnings: Vec<String>,
+    /// What the loader did (e.g. a y-up source rotated to z up).
+    pub notes: Vec<String>,
+}
+
+impl Scored {
+    /// Keeps what the outputs need from an evaluation.
+    pub fn new(result: SequenceResult, notes: Vec<String>) -> Self {
+        Self {
+            frames: result.frames,
+            fps: result.fps,
+            source_fps: result.source_fps,
+            metrics: result.metrics,
+            stats: result.stats,
+            warnings: result.warnings.iter().map(ToString::to_string).collect(),
+            notes,
+        }
+    }
+}
+
+/// Why a file has no numbers.
+#[derive(Debug)]
+pub struct Failure {
+    /// The error, with the file name as its outermost context.
+    pub error: anyhow::Error,
+}
+
+impl Failure {
+    /// The whole message, `<file>: <cause>` (anyhow's `{:#}`).
+    pub fn message(&self) -> String {
+        format!("{:#}", self.error)
+    }
+
+    /// The cause without the file name (for outputs that give the file
+    /// beside it).
+    pub fn cause(&self) -> String {
+        let mut chain = self.error.chain();
+        if self.error.chain().len() > 1 {
+            chain.next();
+        }
+        chain
+            .map(ToString::to_string)
+            .collect::<Vec<_>>()
+            .join(": ")
+    }
+}
+
+impl Report {
+    /// Gathers the files' outcomes and pools the scored ones.
+    pub fn new(protocol: Protocol, files: Vec<FileReport>) -> Self {
+        let mut aggregate: Option<DatasetAggregate> = None;
+        for scored in files.iter().filter_map(|f| f.outcome.as_ref().ok()) {
+            aggregate
+                .get_or_insert_with(DatasetAggregate::default)
+                .add_stats(&scored.stats, scored.frames);
+        }
+        Self {
+            protocol,
+            files,
+            aggregate,
+        }
+    }
+
+    /// The scored files, in input order.
+    pub fn scored(&self) -> impl Iterator<Item = (&str, &Scored)> {
+        self.files
+            .iter()
+            .filter_map(|f| f.outcome.as_ref().ok().map(|s| (f.file.as_str(), s)))
+    }
+
+    /// The failed files, in input order.
+    pub fn failed(&self) -> impl Iterator<Item = (&str, &Failure)> {
+        self.files
+            .iter()
+            .filter_map(|f| f.outcome.as_ref().err().map(|e| (f.file.as_str(), e)))
+    }
+}
