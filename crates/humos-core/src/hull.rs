@@ -133,7 +133,7 @@ mod tests {
         };
         let mut pts: Vec<DVec2> = (0..500).map(|_| DVec2::new(next(), next())).collect();
         let copy = pts.clone();
-        let hull = ConvexHull2::from_points(&mut pts).unwrap();
+        let hull = ConvexHull2::from_points(&mut pts).expect("a cloud has a hull");
         for p in copy {
             for (a, b) in hull.edges() {
                 assert!(turn(a, b, p) >= -1e-15);

@@ -125,7 +125,7 @@ impl Joints {
         frames: usize,
         names: Option<Vec<String>>,
     ) -> Result<Self, MotionError> {
-        if frames == 0 || positions.len() % (frames * 3) != 0 {
+        if frames == 0 || !positions.len().is_multiple_of(frames * 3) {
             return Err(MotionError::Shape {
                 field: "joints",
                 got: vec![positions.len()],
@@ -237,7 +237,9 @@ impl FootPoints {
 /// Per-frame vertex positions of one mesh, with everything the metrics need.
 #[derive(Debug, Clone)]
 pub struct Motion {
-    positions: Vec<f32>,
+    /// `(T, V, 3)` positions followed by one padding float, so that every
+    /// vertex of every frame can be read as a four-float SIMD row.
+    padded_positions: Vec<f32>,
     frames: usize,
     vertex_count: usize,
     faces: Vec<Face>,
@@ -267,7 +269,7 @@ impl Motion {
                 vertices: positions.len() / (frames.max(1) * 3),
             });
         }
-        if positions.len() % (frames * 3) != 0 {
+        if !positions.len().is_multiple_of(frames * 3) {
             return Err(MotionError::VertexBufferLength {
                 len: positions.len(),
                 frames,
@@ -293,7 +295,7 @@ impl Motion {
         }
         check_finite("vertices", &positions, vertex_count)?;
         Ok(Self {
-            positions,
+            padded_positions: padded(positions),
             frames,
             vertex_count,
             faces,
@@ -402,18 +404,25 @@ impl Motion {
 
     /// All positions, flat `(T, V, 3)`, metres.
     pub fn positions(&self) -> &[f32] {
-        &self.positions
+        &self.padded_positions[..self.padded_positions.len() - 1]
     }
 
     /// The `(V, 3)` positions of frame `t`, flat.
     pub fn frame(&self, t: usize) -> &[f32] {
         let stride = self.vertex_count * 3;
-        &self.positions[t * stride..(t + 1) * stride]
+        &self.padded_positions[t * stride..(t + 1) * stride]
+    }
+
+    /// The `(V, 3)` positions of frame `t` and one float after them (the next
+    /// frame's first, or padding): every vertex can be read as four floats.
+    pub fn padded_frame(&self, t: usize) -> &[f32] {
+        let stride = self.vertex_count * 3;
+        &self.padded_positions[t * stride..(t + 1) * stride + 1]
     }
 
     /// The positions as a `(T, V, 3)` array view.
     pub fn vertices(&self) -> ArrayView3<'_, f32> {
-        ArrayView3::from_shape((self.frames, self.vertex_count, 3), &self.positions)
+        ArrayView3::from_shape((self.frames, self.vertex_count, 3), self.positions())
             .expect("invariant: the buffer holds frames x vertices x 3 values")
     }
 
@@ -442,7 +451,7 @@ impl Motion {
         fps: f64,
     ) -> Self {
         Self {
-            positions,
+            padded_positions: padded(positions),
             frames,
             vertex_count: self.vertex_count,
             faces: self.faces.clone(),
@@ -464,7 +473,7 @@ impl Motion {
                 .flat_map(|p| f([p[0], p[1], p[2]]))
                 .collect()
         };
-        let positions = map(&self.positions);
+        let positions = map(self.positions());
         check_finite("vertices", &positions, self.vertex_count)?;
         let joints = match &self.joints {
             Some(j) => Some(Joints::new(
@@ -476,6 +485,12 @@ impl Motion {
         };
         Ok(self.with_frames(positions, self.frames, joints, self.fps))
     }
+}
+
+/// `positions` with one padding float appended.
+fn padded(mut positions: Vec<f32>) -> Vec<f32> {
+    positions.push(0.0);
+    positions
 }
 
 /// The first non-finite value of a flat `(T, N, 3)` buffer, as an error.

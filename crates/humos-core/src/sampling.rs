@@ -8,6 +8,9 @@
 //! sampling, has lower variance, needs no search, and comes out grouped by
 //! face (cache-friendly). The random numbers are ChaCha8 from a fixed seed,
 //! which is portable: the same seed gives the same sample on every machine.
+//! Each sample takes two 64-bit draws: the first (53 bits) places it in its
+//! stratum, the two 32-bit halves of the second give `(u, r)` and the
+//! barycentrics `(1 - sqrt u, sqrt u (1 - r), sqrt u r)`.
 
 use rand_chacha::ChaCha8Rng;
 use rand_chacha::rand_core::{Rng, SeedableRng};
@@ -26,8 +29,17 @@ pub struct SurfaceSample {
 }
 
 /// A uniform number in [0, 1) from 53 random bits.
-fn unit(rng: &mut ChaCha8Rng) -> f64 {
-    (rng.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
+fn unit(bits: u64) -> f64 {
+    (bits >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
+}
+
+/// Two uniform numbers in [0, 1) from the two 32-bit halves of `bits`.
+fn unit_pair(bits: u64) -> (f64, f64) {
+    let scale = 1.0 / (1u64 << 32) as f64;
+    (
+        (bits >> 32) as f64 * scale,
+        (bits & 0xffff_ffff) as f64 * scale,
+    )
 }
 
 /// `count` stratified, area-weighted surface samples of the mesh at
@@ -58,13 +70,13 @@ pub fn sample_surface(
     let mut face = 0usize;
     let mut area_below = 0.0; // cumulative area of faces before `face`
     for i in 0..count {
-        let target = (i as f64 + unit(&mut rng)) / count as f64 * total;
+        let target = (i as f64 + unit(rng.next_u64())) / count as f64 * total;
         while face + 1 < faces.len() && area_below + areas[face] <= target {
             area_below += areas[face];
             face += 1;
         }
-        let s = unit(&mut rng).sqrt();
-        let r = unit(&mut rng);
+        let (u, r) = unit_pair(rng.next_u64());
+        let s = u.sqrt();
         samples.push(SurfaceSample {
             face: face as u32,
             barycentric: [1.0 - s, s * (1.0 - r), s * r],

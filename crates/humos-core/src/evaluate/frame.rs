@@ -54,7 +54,9 @@ impl FrameInputs<'_> {
         scratch.clear();
         let contact_vertices = self.contact.collect(frame, neighbour, scratch) as u32;
         let hull = ConvexHull2::from_points(scratch);
-        let cop = self.pressure.centre_of_pressure(frame, &self.field, zmin_m);
+        let cop =
+            self.pressure
+                .centre_of_pressure(self.motion.padded_frame(t), &self.field, zmin_m);
         FramePass {
             mass_moment,
             pair_cross,
@@ -67,28 +69,94 @@ impl FrameInputs<'_> {
 
     /// Mass moment, pair sum (when `with_next`) and z_min of one frame.
     fn sums(&self, frame: &[f32], next: &[f32], with_next: bool) -> (DVec3, DVec3, f64) {
-        let o = self.origin;
-        let mut moment = DVec3::ZERO;
-        let mut cross = DVec3::ZERO;
-        let mut zmin = f64::INFINITY;
-        let points = frame.chunks_exact(3).zip(next.chunks_exact(3));
-        for ((p, q), &m) in points.zip(self.vertex_mass_kg) {
-            let r = DVec3::new(
-                f64::from(p[0]) - o.x,
-                f64::from(p[1]) - o.y,
-                f64::from(p[2]),
-            );
-            zmin = zmin.min(r.z);
-            moment += m * r;
-            if with_next {
-                let s = DVec3::new(
-                    f64::from(q[0]) - o.x,
-                    f64::from(q[1]) - o.y,
-                    f64::from(q[2]),
-                );
-                cross += m * r.cross(s);
-            }
+        let lanes = vertex_sums(
+            frame,
+            next,
+            self.vertex_mass_kg,
+            [self.origin.x, self.origin.y],
+        );
+        let total = |l: [f64; LANES]| (l[0] + l[1]) + (l[2] + l[3]);
+        let moment = DVec3::new(
+            total(lanes.moment[0]),
+            total(lanes.moment[1]),
+            total(lanes.moment[2]),
+        );
+        let cross = if with_next {
+            DVec3::new(
+                total(lanes.cross[0]),
+                total(lanes.cross[1]),
+                total(lanes.cross[2]),
+            )
+        } else {
+            DVec3::ZERO
+        };
+        let zmin = lanes.zmin.iter().fold(f64::INFINITY, |m, &z| m.min(z));
+        (moment, cross, zmin)
+    }
+}
+
+/// Lanes of the vertex sums: vertex v goes to lane v % LANES.
+const LANES: usize = 4;
+
+/// Per-lane sums over the vertices of one frame (f64).
+struct VertexLanes {
+    /// `sum m_v r_v`, per axis.
+    moment: [[f64; LANES]; 3],
+    /// `sum m_v r_v x s_v` (s: the next frame), per axis.
+    cross: [[f64; LANES]; 3],
+    /// Lowest z.
+    zmin: [f64; LANES],
+}
+
+/// The vertex loop, compiled for AVX2 too and picked at run time: the same
+/// IEEE operations in the same order on every target, so the result does not
+/// depend on the CPU. Positions are taken about `origin` (x, y).
+#[multiversion::multiversion(targets("x86_64+avx2"))]
+fn vertex_sums(frame: &[f32], next: &[f32], mass_kg: &[f64], origin: [f64; 2]) -> VertexLanes {
+    let mut out = VertexLanes {
+        moment: [[0.0; LANES]; 3],
+        cross: [[0.0; LANES]; 3],
+        zmin: [f64::INFINITY; LANES],
+    };
+    let r_of = |p: &[f32]| {
+        [
+            f64::from(p[0]) - origin[0],
+            f64::from(p[1]) - origin[1],
+            f64::from(p[2]),
+        ]
+    };
+    let whole = mass_kg.len() / LANES * LANES;
+    let groups = frame[..whole * 3]
+        .chunks_exact(3 * LANES)
+        .zip(next[..whole * 3].chunks_exact(3 * LANES))
+        .zip(mass_kg[..whole].chunks_exact(LANES));
+    for ((p, q), m) in groups {
+        for lane in 0..LANES {
+            let r = r_of(&p[3 * lane..3 * lane + 3]);
+            let s = r_of(&q[3 * lane..3 * lane + 3]);
+            add_vertex(&mut out, lane, m[lane], r, s);
         }
-        (moment, if with_next { cross } else { DVec3::ZERO }, zmin)
+    }
+    for v in whole..mass_kg.len() {
+        let r = r_of(&frame[3 * v..3 * v + 3]);
+        let s = r_of(&next[3 * v..3 * v + 3]);
+        add_vertex(&mut out, v % LANES, mass_kg[v], r, s);
+    }
+    out
+}
+
+#[inline(always)]
+fn add_vertex(out: &mut VertexLanes, lane: usize, m: f64, r: [f64; 3], s: [f64; 3]) {
+    out.zmin[lane] = out.zmin[lane].min(r[2]);
+    for (sum, r) in out.moment.iter_mut().zip(r) {
+        sum[lane] += m * r;
+    }
+    let cross = [
+        r[1] * s[2] - r[2] * s[1],
+        r[2] * s[0] - r[0] * s[2],
+        r[0] * s[1] - r[1] * s[0],
+    ];
+    for (sum, c) in out.cross.iter_mut().zip(cross) {
+        sum[lane] += m * c;
     }
 }

@@ -93,19 +93,12 @@ impl Evaluator {
         }
         let segmentation = motion.segmentation().ok_or(Error::MissingSegmentation)?;
         let rest = motion.frame(0);
-        let mass = MassModel::new(rest, segmentation, p.cap_fan, p.mass_kg)?;
-        let drawn;
-        let samples: &[SurfaceSample] = match &self.pressure_samples {
-            Some(given) => {
-                validate_samples(given, motion.faces().len())?;
-                given
-            }
-            None => {
-                drawn = sample_surface(rest, motion.faces(), p.pressure_points, p.pressure_seed)?;
-                &drawn
-            }
-        };
-        let pressure = PressureSurface::new(samples, motion.faces());
+        // The two per-sequence set-ups are independent: run them side by side.
+        let (mass, pressure) = rayon::join(
+            || MassModel::new(rest, segmentation, p.cap_fan, p.mass_kg),
+            || self.pressure_surface(&motion),
+        );
+        let (mass, pressure) = (mass?, pressure?);
         let field = PressureField {
             alpha: p.pressure_alpha,
             gamma: p.pressure_gamma,
@@ -152,6 +145,32 @@ impl Evaluator {
             segmentation: segmentation.source(),
             warnings,
         })
+    }
+
+    /// The pressure samples of `motion`: the user's, or drawn on frame 0.
+    fn pressure_surface(&self, motion: &Motion) -> Result<PressureSurface, Error> {
+        let p = &self.protocol;
+        let drawn;
+        let samples: &[SurfaceSample] = match &self.pressure_samples {
+            Some(given) => {
+                validate_samples(given, motion.faces().len())?;
+                given
+            }
+            None => {
+                drawn = sample_surface(
+                    motion.frame(0),
+                    motion.faces(),
+                    p.pressure_points,
+                    p.pressure_seed,
+                )?;
+                &drawn
+            }
+        };
+        Ok(PressureSurface::new(
+            samples,
+            motion.faces(),
+            motion.vertex_count(),
+        ))
     }
 
     /// CoM, ZMP, CoP and hull distances from the per-frame passes.

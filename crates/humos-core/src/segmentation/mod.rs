@@ -369,7 +369,7 @@ impl Segmentation {
         overrides: &[(String, Part)],
     ) -> Result<Self, SegmentationError> {
         let joints = joint_names.len();
-        if joints == 0 || weights.len() % joints != 0 {
+        if joints == 0 || !weights.len().is_multiple_of(joints) {
             return Err(SegmentationError::WeightsShape {
                 len: weights.len(),
                 vertices: weights.len() / joints.max(1),
