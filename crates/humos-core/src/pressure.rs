@@ -188,9 +188,7 @@ impl PressureSurface {
             .block_vertex_ends
             .iter()
             .map(|&end| {
-                let low = self.block_vertex_z[start..end]
-                    .iter()
-                    .fold(f32::INFINITY, |m, &z| m.min(frame[z as usize]));
+                let low = lowest_of(frame, &self.block_vertex_z[start..end]);
                 start = end;
                 low
             })
@@ -243,6 +241,23 @@ impl PressureSurface {
     }
 }
 
+/// The smallest `frame[i]` over `indices`, with four independent running
+/// minima (one chain would wait on each comparison).
+fn lowest_of(frame: &[f32], indices: &[u32]) -> f32 {
+    let mut low = [f32::INFINITY; 4];
+    let groups = indices.chunks_exact(4);
+    let rest = groups.remainder();
+    for group in groups {
+        for lane in 0..4 {
+            low[lane] = low[lane].min(frame[group[lane] as usize]);
+        }
+    }
+    for &i in rest {
+        low[0] = low[0].min(frame[i as usize]);
+    }
+    low[0].min(low[1]).min(low[2].min(low[3]))
+}
+
 /// Positions (x, y, and height z) of up to [`BLOCK`] samples in one frame.
 struct SampleBlock {
     xs: [f32; BLOCK],
@@ -269,7 +284,22 @@ impl SampleBlock {
     /// four-lane expression. `frame` carries one float of padding after its
     /// last vertex (see [`PressureSurface::centre_of_pressure`]).
     fn gather(&mut self, frame: &[f32], offsets: [&[i32]; 3], weights: [&[f32]; 3]) {
-        let row = |o: i32| glam::Vec4::from_slice(&frame[o as usize..o as usize + 4]);
+        debug_assert!(
+            offsets
+                .iter()
+                .flat_map(|o| o.iter())
+                .all(|&o| o as usize + 4 <= frame.len())
+        );
+        let row = |o: i32| {
+            let o = o as usize;
+            // SAFETY: every offset is 3 v for a vertex v < V (checked in
+            // `PressureSurface::new`), and `frame` holds 3 V + 1 floats
+            // (asserted in `centre_of_pressure`), so o + 4 <= frame.len().
+            // This is the innermost loop of the evaluation: three checked
+            // slices per sample cost a third of its time.
+            let four = unsafe { frame.get_unchecked(o..o + 4) };
+            glam::Vec4::from_array([four[0], four[1], four[2], four[3]])
+        };
         for k in 0..offsets[0].len() {
             let p = (row(offsets[0][k]) * weights[0][k] + row(offsets[1][k]) * weights[1][k])
                 + row(offsets[2][k]) * weights[2][k];
