@@ -73,8 +73,46 @@ impl Npz {
     }
 
     /// A numeric array as f32 (floats rounded; positions are stored at f32).
+    ///
+    /// float32 arrays (the usual case for vertex sequences) are read straight
+    /// into their final buffer, with room for the one float of padding a
+    /// [`humos_core::Motion`] appends, so a large file is held once.
     pub fn floats32(&mut self, name: &str) -> Result<Option<Array<f32>>, LoadErrorKind> {
-        self.numeric(name, |v| v as f32)
+        let is_f32 = match self.file(name)? {
+            Some(file) => {
+                matches!(file.dtype(), DType::Plain(ty) if ty.type_char() == TypeChar::Float && ty.size_field() == 4)
+            }
+            None => return Ok(None),
+        };
+        if !is_f32 {
+            return self.numeric(name, |v| v as f32);
+        }
+        let Some(file) = self.file(name)? else {
+            return Ok(None);
+        };
+        let shape: Vec<usize> = file.shape().iter().map(|&d| d as usize).collect();
+        let order = file.order();
+        let expected: usize = shape.iter().product();
+        let mut values = Vec::with_capacity(expected + 1);
+        let reader = file
+            .data::<f32>()
+            .map_err(|e| bad_field(name, format!("unreadable: {e}")))?;
+        for value in reader {
+            values.push(
+                value.map_err(|e| bad_field(name, format!("truncated or corrupt data: {e}")))?,
+            );
+        }
+        if values.len() != expected {
+            return Err(bad_field(
+                name,
+                format!("holds {} values for shape {shape:?}", values.len()),
+            ));
+        }
+        let values = match order {
+            Order::C => values,
+            Order::Fortran => fortran_to_c(&values, &shape),
+        };
+        Ok(Some(Array { shape, values }))
     }
 
     /// An integer array as i64 (floats with a fraction are refused).
@@ -241,9 +279,9 @@ impl Npz {
 }
 
 /// Reorders Fortran-ordered values into C order.
-fn fortran_to_c(values: &[f64], shape: &[usize]) -> Vec<f64> {
+fn fortran_to_c<T: Copy + Default>(values: &[T], shape: &[usize]) -> Vec<T> {
     let n = values.len();
-    let mut out = vec![0.0; n];
+    let mut out = vec![T::default(); n];
     let mut index = vec![0usize; shape.len()];
     for (c_pos, slot) in out.iter_mut().enumerate() {
         // Multi-index of C position c_pos, then its Fortran offset.
