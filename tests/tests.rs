@@ -16,6 +16,8 @@
 //!   are a warning.
 //! - `examples`: `examples/motions/` regenerates identically and scores as
 //!   its README says.
+//! - `segmentation`: labels per face or vertex, the authors' JSON, skinning
+//!   weights with joint names (1).
 
 mod dynamics;
 mod errors;
@@ -23,6 +25,7 @@ mod examples;
 mod invariance;
 mod reference;
 mod resampling;
+mod segmentation;
 mod support;
 mod table;
 mod volume;

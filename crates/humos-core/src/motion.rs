@@ -97,12 +97,19 @@ pub enum MotionError {
         joints: usize,
     },
     /// The segmentation was built for a different mesh.
-    #[error("segmentation: built for {segmentation_faces} faces, the mesh has {mesh_faces}")]
+    #[error(
+        "segmentation: built for {segmentation_faces} faces and {segmentation_vertices} vertices, \
+         the mesh has {mesh_faces} and {mesh_vertices}"
+    )]
     SegmentationMismatch {
         /// Faces the segmentation covers.
         segmentation_faces: usize,
+        /// Vertices the segmentation covers.
+        segmentation_vertices: usize,
         /// Faces of the mesh.
         mesh_faces: usize,
+        /// Vertices of the mesh.
+        mesh_vertices: usize,
     },
 }
 
@@ -361,16 +368,20 @@ impl Motion {
     /// Attaches the body-part segmentation of this mesh.
     ///
     /// # Errors
-    /// A segmentation built for a different number of faces.
+    /// A segmentation built for a different number of faces or vertices.
     pub fn with_segmentation(
         mut self,
         segmentation: impl Into<Arc<Segmentation>>,
     ) -> Result<Self, MotionError> {
         let segmentation = segmentation.into();
-        if segmentation.face_count() != self.faces.len() {
+        if segmentation.face_count() != self.faces.len()
+            || segmentation.vertex_count() != self.vertex_count
+        {
             return Err(MotionError::SegmentationMismatch {
                 segmentation_faces: segmentation.face_count(),
+                segmentation_vertices: segmentation.vertex_count(),
                 mesh_faces: self.faces.len(),
+                mesh_vertices: self.vertex_count,
             });
         }
         self.segmentation = Some(segmentation);
