@@ -35,6 +35,7 @@
 //! ```
 #![deny(missing_docs)]
 
+pub mod body;
 pub mod contact;
 pub mod error;
 pub mod evaluate;

@@ -21,7 +21,7 @@ mod npy;
 pub mod segmentation_json;
 pub mod vertex_npz;
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 pub use error::{LoadError, LoadErrorKind};
 use humos_core::Motion;
@@ -53,6 +53,19 @@ pub struct LoadOptions {
     pub input_fps: Option<f64>,
     /// Overrides the file's up axis.
     pub up: Option<UpAxis>,
+    /// `--body-models DIR`: SMPL-family model files laid out as the `smplx`
+    /// package expects (`DIR/smplh/SMPLH_FEMALE.npz`, ...), picked by gender
+    /// and pose width.
+    pub body_models: Option<PathBuf>,
+    /// `--body-model FILE`: one explicit SMPL-family model file.
+    pub body_model: Option<PathBuf>,
+    /// `--segmentation FILE`: the authors' part vertex-id JSON for the
+    /// model's topology (else derived from skinning weights).
+    pub segmentation: Option<PathBuf>,
+    /// Shape of the open default body that BVH motions drive.
+    pub body_shape: humos_core::body::BodyShape,
+    /// BVH: whether frame 0 is a T-pose to drop (`None`: detect it).
+    pub skip_tpose: Option<bool>,
 }
 
 /// A loaded motion with what the loader did to it.
