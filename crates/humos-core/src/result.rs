@@ -174,6 +174,11 @@ impl DatasetAggregate {
         self.stats.merge(stats);
     }
 
+    /// Whether no sequence was added (its metrics would be zeros of nothing).
+    pub fn is_empty(&self) -> bool {
+        self.sequences == 0
+    }
+
     /// The pooled table metrics.
     pub fn metrics(&self) -> TableMetrics {
         self.stats.metrics()

@@ -30,9 +30,10 @@ impl fmt::Display for LoadError {
 
 impl std::error::Error for LoadError {
     fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+        // The kind's message already includes its cause's text; returning
+        // the cause too would print it twice in an error chain (`{:#}`).
         match &self.kind {
-            LoadErrorKind::Io(e) => Some(e),
-            LoadErrorKind::Motion(e) => Some(e),
+            LoadErrorKind::Motion(e) => e.source(),
             _ => None,
         }
     }
