@@ -7,9 +7,12 @@
 //! y-up template rotated by the root orientation into AMASS's z-up world);
 //! loaders convert to z up, metres, before building a motion.
 
+pub mod retarget;
+pub mod rig;
 pub mod skeleton;
 pub mod skinning;
 
+pub use rig::{Rig, RigError};
 pub use skeleton::{Skeleton, SkeletonError};
 pub use skinning::{SkinWeights, skin_frame};
 

@@ -1,0 +1,1 @@
+//! Retargeting (in progress).
