@@ -6,6 +6,7 @@
 
 pub mod bodies;
 pub mod example_motions;
+pub mod smpl_fixture;
 
 use std::path::PathBuf;
 

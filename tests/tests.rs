@@ -18,6 +18,10 @@
 //!   its README says.
 //! - `segmentation`: labels per face or vertex, the authors' JSON, skinning
 //!   weights with joint names (1).
+//! - `smpl`: SMPL-family bodies: the forward pass against an f64 reference
+//!   and closed forms, model-file layouts, AMASS / HUMOS-layout motions, and
+//!   named errors for bad models and motions (synthetic models in
+//!   `smpl_fixture.rs`).
 
 mod dynamics;
 mod errors;
@@ -26,6 +30,7 @@ mod invariance;
 mod reference;
 mod resampling;
 mod segmentation;
+mod smpl;
 mod support;
 mod table;
 mod volume;

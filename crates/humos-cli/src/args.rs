@@ -46,6 +46,46 @@ pub struct EvalArgs {
     /// The metric protocol and its parameters.
     #[command(flatten)]
     pub protocol: ProtocolArgs,
+
+    /// Body models for SMPL-family parameter files, segmentation, axes.
+    #[command(flatten)]
+    pub smpl: SmplArgs,
+}
+
+/// Where SMPL-family parameter files (AMASS, HUMOS layout) find their body.
+#[derive(Debug, Args)]
+#[command(next_help_heading = "SMPL-family motions")]
+pub struct SmplArgs {
+    /// Folder of SMPL-family model files laid out as the `smplx` package
+    /// expects (DIR/smpl/SMPL_NEUTRAL.npz, DIR/smplh/SMPLH_FEMALE.npz,
+    /// DIR/smplx/SMPLX_MALE.npz, ...); the model is picked by pose width
+    /// (72, 156, 165) and gender.
+    #[arg(long, value_name = "DIR", conflicts_with = "body_model")]
+    pub body_models: Option<PathBuf>,
+
+    /// One explicit SMPL-family model file (npz); its family must match the
+    /// poses' width.
+    #[arg(long, value_name = "FILE")]
+    pub body_model: Option<PathBuf>,
+
+    /// Part segmentation of the model's mesh: the HUMOS authors' JSON
+    /// {part: [vertex ids]} [default: derived from the skinning weights].
+    #[arg(long, value_name = "FILE")]
+    pub segmentation: Option<PathBuf>,
+
+    /// Up axis of the input, overriding the file's (SMPL-family motions are
+    /// z up unless told).
+    #[arg(long, value_enum, value_name = "AXIS")]
+    pub up: Option<UpArg>,
+}
+
+/// What `--up` accepts.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum UpArg {
+    /// y up: rotated to z up, (x, y, z) -> (x, -z, y).
+    Y,
+    /// z up (canonical).
+    Z,
 }
 
 /// What `--format` accepts.

@@ -29,6 +29,14 @@ pub fn run(args: &EvalArgs) -> anyhow::Result<ExitStatus> {
         Evaluator::new(protocol::from_args(&args.protocol)).context("invalid protocol")?;
     let options = LoadOptions {
         input_fps: args.input_fps,
+        body_models: args.smpl.body_models.clone(),
+        body_model: args.smpl.body_model.clone(),
+        segmentation: args.smpl.segmentation.clone(),
+        up: args.smpl.up.map(|up| match up {
+            crate::args::UpArg::Y => humos_io::UpAxis::Y,
+            crate::args::UpArg::Z => humos_io::UpAxis::Z,
+        }),
+        eval_fps: evaluator.protocol().eval_fps,
         ..LoadOptions::default()
     };
     // `collect` on an indexed parallel iterator keeps the input order, so

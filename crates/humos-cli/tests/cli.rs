@@ -547,3 +547,80 @@ fn no_files_is_a_usage_error() {
     assert_eq!(run.code, Some(2));
     assert!(run.stderr.contains("FILE"), "{}", run.stderr);
 }
+
+// ---- SMPL-family motions ----------------------------------------------------
+
+/// `humos eval --body-models DIR amass.npz --format json` poses an AMASS
+/// SMPL-H file (120 fps, 16 betas, gender as bytes) with the synthetic
+/// model of `humos_tests::smpl_fixture` and scores it at 20 fps.
+#[test]
+fn eval_scores_an_amass_file_with_body_models() {
+    use humos_tests::smpl_fixture::{self as fx, Amass, Family, Layout};
+    let dir = tempfile::tempdir().expect("temp dir");
+    let models = dir.path().join("models");
+    let model = fx::model(Family::SmplH, 10, 21);
+    fx::write_model(
+        &model,
+        Layout::default(),
+        &[],
+        &models.join("smplh/SMPLH_MALE.npz"),
+    )
+    .expect("write model");
+    let frames = 120;
+    let trans: Vec<f64> = (0..frames)
+        .flat_map(|t| [0.1 * t as f64 / 120.0, 0.0, 0.98])
+        .collect();
+    let amass = dir.path().join("amass.npz");
+    fx::write_amass(
+        &Amass {
+            poses: &fx::walk_poses(52, frames, 120.0),
+            width: 156,
+            trans: &trans,
+            betas: &[0.1; 16],
+            gender: Some("male"),
+            gender_bytes: true,
+            fps: 120.0,
+        },
+        &amass,
+    )
+    .expect("write motion");
+
+    let run = humos([
+        "eval".to_string(),
+        "--body-models".into(),
+        models.display().to_string(),
+        amass.display().to_string(),
+        "--format".into(),
+        "json".into(),
+    ]);
+    assert_eq!(run.code, Some(0), "stderr: {}", run.stderr);
+    assert!(run.stderr.contains("SMPLH_MALE.npz"), "{}", run.stderr);
+    let json = run.json();
+    let sequence = &json["sequences"][0];
+    assert_eq!(sequence["frames"], 20);
+    assert_eq!(number(&sequence["fps"], "fps"), 20.0);
+    for key in [
+        "penetrate_cm",
+        "float_cm",
+        "skate_pct",
+        "skate_speed_cms",
+        "dyn_stability_pct",
+    ] {
+        let value = number(&sequence["metrics"][key], key);
+        assert!(value.is_finite(), "{key} = {value}");
+    }
+    let notes = sequence["notes"].to_string();
+    assert!(notes.contains("skinning weights"), "{notes}");
+
+    // Without a body model: the file fails with the message, exit code 1.
+    let run = humos(["eval".to_string(), amass.display().to_string()]);
+    assert_eq!(run.code, Some(1));
+    assert!(
+        run.stderr.contains("amass.npz")
+            && run
+                .stderr
+                .contains("give --body-models DIR or --body-model FILE"),
+        "{}",
+        run.stderr
+    );
+}

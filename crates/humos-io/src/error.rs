@@ -79,6 +79,24 @@ pub enum LoadErrorKind {
     /// The arrays do not form a valid motion.
     #[error(transparent)]
     Motion(#[from] humos_core::error::Error),
+    /// Another file the motion needs (a body model, a segmentation) that
+    /// cannot be used: what it is, the file, and why.
+    #[error("{role} {}: {kind}", file.display())]
+    OtherFile {
+        /// What the file is for (`body model`, `segmentation`).
+        role: &'static str,
+        /// The file.
+        file: PathBuf,
+        /// What is wrong with it.
+        kind: Box<LoadErrorKind>,
+    },
+    /// SMPL-family arrays that do not form a valid model or pose.
+    #[error(transparent)]
+    Smpl(#[from] humos_core::body::SmplError),
+    /// No body model fits the motion (none given, none of its family or
+    /// gender in the folder, or an explicit model of another family).
+    #[error("{0}")]
+    NoBodyModel(String),
 }
 
 impl From<humos_core::motion::MotionError> for LoadErrorKind {

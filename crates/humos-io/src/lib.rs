@@ -8,6 +8,8 @@
 //! |---|---|
 //! | npz vertex sequences | [`vertex_npz`] |
 //! | the HUMOS authors' part JSON `{part: [vertex ids]}` | [`segmentation_json`] |
+//! | SMPL-family parameters (AMASS, HUMOS layout) in npz | [`amass`] |
+//! | SMPL, SMPL-H, SMPL-X model files (`smplx` package npz) | [`smpl_model`] |
 //!
 //! ```no_run
 //! let loaded = humos_io::load_motion("walk.npz".as_ref(), &humos_io::LoadOptions::default())?;
@@ -16,9 +18,11 @@
 //! ```
 #![deny(missing_docs)]
 
+pub mod amass;
 mod error;
 mod npy;
 pub mod segmentation_json;
+pub mod smpl_model;
 pub mod vertex_npz;
 
 use std::path::{Path, PathBuf};
@@ -62,6 +66,11 @@ pub struct LoadOptions {
     /// `--segmentation FILE`: the authors' part vertex-id JSON for the
     /// model's topology (else derived from skinning weights).
     pub segmentation: Option<PathBuf>,
+    /// The rate the motion will be evaluated at (frames per second), if
+    /// known. Loaders that pose a body from parameters (SMPL family) then
+    /// pose only the frames a k x `eval_fps` source keeps (every k-th, as
+    /// the evaluator would), and say so in the notes.
+    pub eval_fps: Option<f64>,
     /// Shape of the open default body that BVH motions drive.
     pub body_shape: humos_core::body::BodyShape,
     /// BVH: whether frame 0 is a T-pose to drop (`None`: detect it).

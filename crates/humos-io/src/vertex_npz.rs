@@ -31,14 +31,14 @@ fn missing(field: &str, expected: &'static str) -> LoadErrorKind {
 fn read(path: &Path, options: &LoadOptions) -> Result<LoadedMotion, LoadErrorKind> {
     let mut npz = Npz::open(path)?;
     if !npz.has("vertices") {
-        let hint = if npz.has("poses") || npz.has("pose_body") {
-            "this looks like SMPL-family parameters, which need a body model file"
-        } else {
-            "float array (T, V, 3) of vertex positions in metres"
-        };
+        if npz.has("poses") || npz.has("pose_body") {
+            // SMPL-family parameters (AMASS or HUMOS layout): pose a body model.
+            drop(npz);
+            return crate::amass::read(path, options);
+        }
         return Err(LoadErrorKind::MissingField {
             field: "vertices".into(),
-            expected: hint,
+            expected: "float array (T, V, 3) of vertex positions in metres",
         });
     }
     let vertices = npz

@@ -11,10 +11,14 @@ pub mod retarget;
 pub mod rig;
 pub mod skeleton;
 pub mod skinning;
+pub mod smpl;
 
 pub use rig::{Rig, RigError};
 pub use skeleton::{Skeleton, SkeletonError};
 pub use skinning::{SkinWeights, skin_frame};
+pub use smpl::{
+    Betas, JointRegressor, SmplError, SmplFamily, SmplModel, SmplModelData, SmplOutput,
+};
 
 /// Shape of the open default body (MakeHuman macro parameters), each in
 /// [0, 1]: 0.5 is the average young adult. `gender` 0 is female, 1 male.
