@@ -22,7 +22,10 @@
 //!   and closed forms, model-file layouts, AMASS / HUMOS-layout motions, and
 //!   named errors for bad models and motions (synthetic models in
 //!   `smpl_fixture.rs`).
+//! - `bvh`: the CMU BVH clips: sizes, skeleton, z-up metres, T-pose, CRLF,
+//!   errors naming file and line; retargeting a clip onto a scaled skeleton.
 
+mod bvh;
 mod dynamics;
 mod errors;
 mod examples;

@@ -19,6 +19,7 @@
 #![deny(missing_docs)]
 
 pub mod amass;
+pub mod bvh;
 mod error;
 mod npy;
 pub mod segmentation_json;
