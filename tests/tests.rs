@@ -18,6 +18,8 @@
 //!   its README says.
 //! - `segmentation`: labels per face or vertex, the authors' JSON, skinning
 //!   weights with joint names (1).
+//! - `default_body`: the open default body: shapes, volume and mass, its
+//!   segmentation, the baked asset against a rebuild, the CMU BVH clips.
 //! - `smpl`: SMPL-family bodies: the forward pass against an f64 reference
 //!   and closed forms, model-file layouts, AMASS / HUMOS-layout motions, and
 //!   named errors for bad models and motions (synthetic models in
@@ -26,6 +28,7 @@
 //!   errors naming file and line; retargeting a clip onto a scaled skeleton.
 
 mod bvh;
+mod default_body;
 mod dynamics;
 mod errors;
 mod examples;

@@ -19,11 +19,16 @@ pub struct Cli {
 }
 
 /// The subcommands.
+// Parsed once per run: boxing the large variant would buy nothing.
+#[allow(clippy::large_enum_variant)]
 #[derive(Debug, Subcommand)]
 pub enum Command {
     /// Score motion files: penetrate, float, skate, dynamic stability, BoS
     /// distance and L_dyn per file, plus a pooled aggregate.
     Eval(EvalArgs),
+    /// Write the open default body at a shape as a one-frame npz vertex file
+    /// (for inspection; `humos eval` reads it back).
+    Body(BodyArgs),
 }
 
 /// `humos eval FILE...`.
@@ -50,6 +55,108 @@ pub struct EvalArgs {
     /// Body models for SMPL-family parameter files, segmentation, axes.
     #[command(flatten)]
     pub smpl: SmplArgs,
+
+    /// The default body that BVH files drive.
+    #[command(flatten)]
+    pub bvh: BvhArgs,
+}
+
+/// How BVH files are read and which default body they drive.
+#[derive(Debug, Args)]
+#[command(next_help_heading = "BVH motions (the default body)")]
+pub struct BvhArgs {
+    /// The default body's shape.
+    #[command(flatten)]
+    pub shape: ShapeArgs,
+
+    /// Whether frame 0 is a T-pose to drop (the CMU conversions add one):
+    /// `auto` detects it.
+    #[arg(long, value_enum, default_value_t = SkipTpose::Auto, value_name = "WHEN")]
+    pub skip_tpose: SkipTpose,
+}
+
+/// What `--skip-tpose` accepts.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum SkipTpose {
+    /// Drop frame 0 when it looks like an added T-pose.
+    Auto,
+    /// Always drop frame 0.
+    Yes,
+    /// Never drop frame 0.
+    No,
+}
+
+impl SkipTpose {
+    /// As `LoadOptions::skip_tpose` takes it (`None`: detect).
+    pub fn to_option(self) -> Option<bool> {
+        match self {
+            SkipTpose::Auto => None,
+            SkipTpose::Yes => Some(true),
+            SkipTpose::No => Some(false),
+        }
+    }
+}
+
+/// The default body's MakeHuman macro parameters, each in [0, 1]; 0.5 is
+/// the average young adult.
+#[derive(Debug, Clone, Copy, Args)]
+pub struct ShapeArgs {
+    /// 0 female .. 1 male.
+    #[arg(long, value_name = "G", default_value_t = 0.5, value_parser = unit_interval)]
+    pub gender: f64,
+    /// 0 shortest .. 1 tallest (MakeHuman's range: about 1.3 to 2.4 m).
+    #[arg(long, value_name = "H", default_value_t = 0.5, value_parser = unit_interval)]
+    pub height: f64,
+    /// 0 lightest .. 1 heaviest.
+    #[arg(long, value_name = "W", default_value_t = 0.5, value_parser = unit_interval)]
+    pub weight: f64,
+    /// 0 least .. 1 most muscular.
+    #[arg(long, value_name = "M", default_value_t = 0.5, value_parser = unit_interval)]
+    pub muscle: f64,
+}
+
+impl ShapeArgs {
+    /// The shape as the core takes it.
+    pub fn to_shape(self) -> humos_core::body::BodyShape {
+        humos_core::body::BodyShape {
+            gender: self.gender,
+            muscle: self.muscle,
+            weight: self.weight,
+            height: self.height,
+        }
+    }
+}
+
+/// `humos body --output FILE`.
+#[derive(Debug, Args)]
+pub struct BodyArgs {
+    /// The body's shape.
+    #[command(flatten)]
+    pub shape: ShapeArgs,
+
+    /// The npz file to write: `vertices` (1, V, 3) float32, `faces`,
+    /// `parts`, `joints`, `joint_names`, `fps`.
+    #[arg(long, short, value_name = "FILE")]
+    pub output: PathBuf,
+
+    /// Overwrite FILE if it exists.
+    #[arg(long)]
+    pub force: bool,
+
+    /// Frames to write: the body standing still, repeated (`humos eval`
+    /// needs at least 3 to score it).
+    #[arg(long, value_name = "N", default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..=100_000))]
+    pub frames: u32,
+}
+
+/// A number in [0, 1].
+fn unit_interval(s: &str) -> Result<f64, String> {
+    let v: f64 = s.parse().map_err(|_| format!("{s:?} is not a number"))?;
+    if (0.0..=1.0).contains(&v) {
+        Ok(v)
+    } else {
+        Err(format!("{v} is outside [0, 1]"))
+    }
 }
 
 /// Where SMPL-family parameter files (AMASS, HUMOS layout) find their body.

@@ -37,7 +37,8 @@ pub fn run(args: &EvalArgs) -> anyhow::Result<ExitStatus> {
             crate::args::UpArg::Z => humos_io::UpAxis::Z,
         }),
         eval_fps: evaluator.protocol().eval_fps,
-        ..LoadOptions::default()
+        body_shape: args.bvh.shape.to_shape(),
+        skip_tpose: args.bvh.skip_tpose.to_option(),
     };
     // `collect` on an indexed parallel iterator keeps the input order, so
     // the output does not depend on the thread count or scheduling.

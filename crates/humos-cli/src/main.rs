@@ -7,6 +7,7 @@
 //! stdout pipe (`humos eval ... | head`) is success, as in ripgrep.
 
 mod args;
+mod body;
 mod eval;
 mod messages;
 mod output;
@@ -54,6 +55,7 @@ fn main() -> ExitCode {
     };
     let outcome = match &cli.command {
         Command::Eval(args) => eval::run(args),
+        Command::Body(args) => body::run(args),
     };
     match outcome {
         Ok(status) => status.into(),

@@ -30,7 +30,9 @@ mod tests {
 
     fn protocol_of(argv: &[&str]) -> Protocol {
         let cli = Cli::try_parse_from(argv).expect("valid command line");
-        let Command::Eval(eval) = cli.command;
+        let Command::Eval(eval) = cli.command else {
+            panic!("expected the eval command");
+        };
         from_args(&eval.protocol)
     }
 

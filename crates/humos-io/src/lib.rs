@@ -10,6 +10,7 @@
 //! | the HUMOS authors' part JSON `{part: [vertex ids]}` | [`segmentation_json`] |
 //! | SMPL-family parameters (AMASS, HUMOS layout) in npz | [`amass`] |
 //! | SMPL, SMPL-H, SMPL-X model files (`smplx` package npz) | [`smpl_model`] |
+//! | BVH motion capture, driving the open default body | [`bvh_motion`] ([`bvh`], [`default_body`]) |
 //!
 //! ```no_run
 //! let loaded = humos_io::load_motion("walk.npz".as_ref(), &humos_io::LoadOptions::default())?;
@@ -20,6 +21,8 @@
 
 pub mod amass;
 pub mod bvh;
+pub mod bvh_motion;
+pub mod default_body;
 mod error;
 mod npy;
 pub mod segmentation_json;
@@ -101,6 +104,7 @@ pub fn load_motion(path: &Path, options: &LoadOptions) -> Result<LoadedMotion, L
         .map(str::to_ascii_lowercase);
     match extension.as_deref() {
         Some("npz") => vertex_npz::load(path, options),
+        Some("bvh") => bvh_motion::load(path, options),
         _ => Err(LoadError::new(
             path,
             LoadErrorKind::UnknownFormat {
@@ -111,4 +115,4 @@ pub fn load_motion(path: &Path, options: &LoadOptions) -> Result<LoadedMotion, L
 }
 
 /// The file extensions [`load_motion`] reads.
-pub const SUPPORTED_EXTENSIONS: &[&str] = &["npz"];
+pub const SUPPORTED_EXTENSIONS: &[&str] = &["npz", "bvh"];

@@ -7,12 +7,15 @@
 //! y-up template rotated by the root orientation into AMASS's z-up world);
 //! loaders convert to z up, metres, before building a motion.
 
+pub mod default_body;
+pub mod makehuman;
 pub mod retarget;
 pub mod rig;
 pub mod skeleton;
 pub mod skinning;
 pub mod smpl;
 
+pub use default_body::{DefaultBody, DefaultBodyError, ShapedBody};
 pub use rig::{Rig, RigError};
 pub use skeleton::{Skeleton, SkeletonError};
 pub use skinning::{SkinWeights, skin_frame};
