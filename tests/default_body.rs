@@ -119,10 +119,11 @@ fn the_rig_t_pose_puts_the_arms_level() {
 #[test]
 fn the_baked_asset_equals_a_rebuild_from_the_source() {
     let source = shared_data("anny");
-    if !source.join("base.obj").exists() {
-        eprintln!("skipped: {} not present", source.display());
-        return;
-    }
+    assert!(
+        source.join("base.obj").exists(),
+        "{} is missing: the tests read ../shared beside the repository",
+        source.display()
+    );
     let rebuilt = default_body::bake::bake(&source).expect("bake");
     let committed = default_body::parse_asset(default_body::ASSET).expect("committed asset");
     let rebuilt = default_body::parse_asset(&rebuilt).expect("rebuilt asset");
@@ -159,10 +160,7 @@ fn humos_options(s: BodyShape) -> LoadOptions {
 #[test]
 fn every_bundled_bvh_clip_loads_and_scores() {
     let clips = clips();
-    if clips.is_empty() {
-        eprintln!("skipped: no BVH clips in ../shared/data/bvh");
-        return;
-    }
+    assert_eq!(clips.len(), 5, "the five CMU clips of ../shared/data/bvh");
     for clip in clips {
         let loaded = load_motion(&clip, &humos_options(BodyShape::default()))
             .unwrap_or_else(|e| panic!("{e}"));
@@ -179,10 +177,11 @@ fn every_bundled_bvh_clip_loads_and_scores() {
 #[test]
 fn the_walk_keeps_its_feet_on_the_ground() {
     let walk = shared_data("bvh/cmu_07_01_walk.bvh");
-    if !walk.exists() {
-        eprintln!("skipped: {} not present", walk.display());
-        return;
-    }
+    assert!(
+        walk.exists(),
+        "{} is missing: the tests read ../shared beside the repository",
+        walk.display()
+    );
     for s in [
         BodyShape::default(),
         shape(0.0, 0.5, 0.0, 0.0),
@@ -208,7 +207,12 @@ fn the_walk_keeps_its_feet_on_the_ground() {
             .expect("scores")
             .metrics;
         assert!(m.float_cm < 3.0 && m.penetrate_cm < 3.0, "{s:?}: {m:?}");
-        assert!(m.skate_pct.is_some_and(|p| p < 50.0), "{m:?}");
+        // The foot points are the soles under ankle and toe base, so a real
+        // walk registers contact, and some sliding (7.7 % at the average shape).
+        assert!(
+            m.skate_pct.is_some_and(|p| (1.0..30.0).contains(&p)),
+            "{m:?}"
+        );
         assert!((5.0..=95.0).contains(&m.dyn_stability_pct), "{s:?}: {m:?}");
     }
 }
@@ -216,10 +220,11 @@ fn the_walk_keeps_its_feet_on_the_ground() {
 #[test]
 fn a_jump_floats_in_its_flight_frames() {
     let jump = shared_data("bvh/cmu_16_07_jump.bvh");
-    if !jump.exists() {
-        eprintln!("skipped: {} not present", jump.display());
-        return;
-    }
+    assert!(
+        jump.exists(),
+        "{} is missing: the tests read ../shared beside the repository",
+        jump.display()
+    );
     let motion = load_motion(&jump, &humos_options(BodyShape::default()))
         .expect("jump")
         .motion;

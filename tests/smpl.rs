@@ -361,7 +361,9 @@ fn an_amass_file_is_posed_and_scored() {
     assert_eq!(motion.vertex_count(), smplh.vertex_count());
     let notes = loaded.notes.join("\n");
     assert!(notes.contains("SMPLH_MALE.npz"), "{notes}");
-    assert!(notes.contains("16 betas given"), "{notes}");
+    let warnings = loaded.warnings.join("\n");
+    assert!(warnings.contains("16 betas given"), "{warnings}");
+    assert_eq!(loaded.source_fps, 120.0);
     assert!(
         notes.contains("derived from the SMPL-H model's skinning weights"),
         "{notes}"

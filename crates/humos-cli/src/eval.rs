@@ -104,5 +104,5 @@ fn score(path: &Path, options: &LoadOptions, evaluator: &Evaluator) -> anyhow::R
     // the file is added once, as context, for every error alike.
     let loaded = load_motion(path, options).map_err(|e| anyhow!("{}", e.kind))?;
     let result = evaluator.evaluate(&loaded.motion)?;
-    Ok(Scored::new(result, loaded.notes))
+    Ok(Scored::new(result, loaded))
 }

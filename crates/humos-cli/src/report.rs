@@ -47,16 +47,23 @@ pub struct Scored {
 }
 
 impl Scored {
-    /// Keeps what the outputs need from an evaluation.
-    pub fn new(result: SequenceResult, notes: Vec<String>) -> Self {
+    /// Keeps what the outputs need from an evaluation of `loaded`: the
+    /// file's own rate (the loader may already have kept only the evaluated
+    /// frames), the loader's and the evaluation's warnings, the loader's notes.
+    pub fn new(result: SequenceResult, loaded: humos_io::LoadedMotion) -> Self {
+        let warnings = loaded
+            .warnings
+            .into_iter()
+            .chain(result.warnings.iter().map(ToString::to_string))
+            .collect();
         Self {
             frames: result.frames,
             fps: result.fps,
-            source_fps: result.source_fps,
+            source_fps: loaded.source_fps,
             metrics: result.metrics,
             stats: result.stats,
-            warnings: result.warnings.iter().map(ToString::to_string).collect(),
-            notes,
+            warnings,
+            notes: loaded.notes,
         }
     }
 }

@@ -67,10 +67,11 @@ fn body_rejects_a_shape_outside_the_unit_interval() {
 #[test]
 fn eval_scores_a_bvh_clip_on_the_default_body() {
     let walk = bvh("cmu_07_01_walk.bvh");
-    if !walk.exists() {
-        eprintln!("skipped: {} not present", walk.display());
-        return;
-    }
+    assert!(
+        walk.exists(),
+        "{} is missing: the tests read ../shared beside the repository",
+        walk.display()
+    );
     let walk = walk.to_string_lossy().to_string();
     let run = humos([
         "eval",

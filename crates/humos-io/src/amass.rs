@@ -461,8 +461,10 @@ pub(crate) fn read(path: &Path, options: &LoadOptions) -> Result<LoadedMotion, L
     let width = family.pose_width();
     let mut trans = parameters.trans.clone();
     let mut betas = parameters.betas.clone();
+    let source_fps = parameters.fps;
     let mut fps = parameters.fps;
     let mut frames = parameters.frames;
+    let mut warnings = Vec::new();
 
     // Pose only the frames the evaluation keeps (every k-th of a k x fps source).
     if let Some(eval_fps) = options.eval_fps
@@ -502,8 +504,8 @@ pub(crate) fn read(path: &Path, options: &LoadOptions) -> Result<LoadedMotion, L
     let posed = model.forward(betas_arg, &poses, &trans)?;
     let n_betas = parameters.betas_per_frame.unwrap_or(parameters.betas.len());
     if posed.betas_ignored > 0 {
-        notes.push(format!(
-            "warning: {n_betas} betas given, the model has {} shape directions: the last {} are ignored",
+        warnings.push(format!(
+            "{n_betas} betas given, the model has {} shape directions: the last {} are ignored",
             model.shape_dirs(),
             posed.betas_ignored
         ));
@@ -532,5 +534,11 @@ pub(crate) fn read(path: &Path, options: &LoadOptions) -> Result<LoadedMotion, L
     let motion = Motion::new(rotate(posed.vertices), frames, model.faces().to_vec(), fps)?
         .with_joints(joints)?
         .with_segmentation(segmentation)?;
-    Ok(LoadedMotion { motion, up, notes })
+    Ok(LoadedMotion {
+        motion,
+        up,
+        source_fps,
+        notes,
+        warnings,
+    })
 }

@@ -21,9 +21,11 @@
 //!    frames on the ground; a jump's flight frames stay in the air (float)
 //!    and a frame sunk below the others stays below (penetrate): the shift
 //!    is one number for the whole clip, so it can hide neither.
-//! 5. The joints are the bone heads with their CMU names, so the skate foot
-//!    points are `LeftFoot`, `LeftToeBase`, `RightFoot`, `RightToeBase` (the
-//!    ankles and toe joints); the segmentation is the default body's, shared.
+//! 5. The joints are the bone heads with their CMU names, plus the four skate
+//!    foot points: the ankle and toe-base joints (`LeftFoot`, `LeftToeBase`,
+//!    `RightFoot`, `RightToeBase`) carried down to the sole, named
+//!    `LeftFoot.sole`, ... (see `sole_points` for why); the segmentation is
+//!    the default body's, shared.
 //!
 //! With [`crate::LoadOptions::eval_fps`] and a source at k times that rate,
 //! only every k-th frame is retargeted and skinned (what the evaluation keeps).
@@ -34,7 +36,7 @@ use glam::{DAffine3, DMat3, DQuat, DVec3};
 use humos_core::body::retarget::{Retargeter, same_name_mapping};
 use humos_core::body::skin_frame;
 use humos_core::resample::ResamplePlan;
-use humos_core::{Joints, Motion};
+use humos_core::{FootPoints, Joints, Motion};
 use rayon::prelude::*;
 
 use crate::error::{LoadError, LoadErrorKind};
@@ -110,7 +112,10 @@ pub fn load(path: &Path, options: &LoadOptions) -> Result<LoadedMotion, LoadErro
         ));
     }
 
-    let joint_count = body.rig.skeleton().len();
+    // The skate foot points: the ankle and toe-base joints carried down to
+    // the sole (see `sole_points`).
+    let soles = sole_points(&body).map_err(at)?;
+    let joint_count = body.rig.skeleton().len() + soles.len();
     let frames: Vec<(Vec<f32>, Vec<f32>)> = keep
         .par_iter()
         .map(|&t| {
@@ -120,7 +125,9 @@ pub fn load(path: &Path, options: &LoadOptions) -> Result<LoadedMotion, LoadErro
             skin_frame(&body.vertices, weights, &skinning, &mut vertices);
             let joints = posed
                 .iter()
-                .flat_map(|w| w.translation.to_array().map(|x| x as f32))
+                .map(|w| w.translation)
+                .chain(soles.iter().map(|&(j, p)| skinning[j].transform_point3(p)))
+                .flat_map(|p| p.to_array().map(|x| x as f32))
                 .collect();
             Ok((vertices, joints))
         })
@@ -174,17 +181,63 @@ pub fn load(path: &Path, options: &LoadOptions) -> Result<LoadedMotion, LoadErro
         shift
     ));
 
-    let names = body.rig.skeleton().names().to_vec();
+    let rig_names = body.rig.skeleton().names();
+    let names: Vec<String> = rig_names
+        .iter()
+        .cloned()
+        .chain(soles.iter().map(|&(j, _)| format!("{}.sole", rig_names[j])))
+        .collect();
     let count = keep.len();
+    let feet = FootPoints(std::array::from_fn(|i| rig_names.len() + i));
     let motion = Motion::new(vertices, count, faces, fps)
         .and_then(|m| m.with_joints(Joints::new(joints, count, Some(names))?))
+        .and_then(|m| m.with_foot_points(feet))
         .and_then(|m| m.with_segmentation(segmentation))
         .map_err(|e| at(e.into()))?;
     Ok(LoadedMotion {
         motion,
         up: clip.up(),
+        source_fps,
         notes,
+        warnings: Vec::new(),
     })
+}
+
+/// The four skate foot points of the default body (METRICS.md 7: left
+/// ankle, left toe base, right ankle, right toe base), as (rig joint, point
+/// in the rest pose): each joint's rest position dropped vertically to the
+/// sole (the rest mesh's lowest height), carried by that joint's skinning.
+///
+/// The rig's ankle (`LeftFoot`) sits 7 cm and its toe base (`LeftToeBase`)
+/// 2.5 cm above the sole, while METRICS.md counts a foot point in contact
+/// only below 1.5 cm: the joints themselves would never touch the ground
+/// and skate would be 0 % for any clip. Their sole points are the parts of
+/// the foot that do touch it — heel and ball — moving as the joints move.
+fn sole_points(
+    body: &humos_core::body::default_body::ShapedBody,
+) -> Result<[(usize, DVec3); 4], LoadErrorKind> {
+    let sole_z = body
+        .vertices
+        .chunks_exact(3)
+        .map(|p| f64::from(p[2]))
+        .fold(f64::INFINITY, f64::min);
+    let skeleton = body.rig.skeleton();
+    let mut soles = [(0, DVec3::ZERO); 4];
+    for (slot, name) in
+        soles
+            .iter_mut()
+            .zip(["LeftFoot", "LeftToeBase", "RightFoot", "RightToeBase"])
+    {
+        let j = skeleton
+            .index_of(name)
+            .ok_or_else(|| LoadErrorKind::BadField {
+                field: "default body rig".into(),
+                problem: format!("has no {name} joint"),
+            })?;
+        let rest = body.rig.rest_world()[j].translation;
+        *slot = (j, DVec3::new(rest.x, rest.y, sole_z));
+    }
+    Ok(soles)
 }
 
 /// Largest floor tilt the grounding corrects (degrees): a capture floor

@@ -88,8 +88,16 @@ pub struct LoadedMotion {
     pub motion: Motion,
     /// The source's up axis (a y-up source was rotated at load).
     pub up: UpAxis,
+    /// The file's own frame rate (frames per second). A loader that poses
+    /// or skins only the frames the evaluation keeps (every k-th of a
+    /// k x 20 fps source) returns a motion at the lower rate; this keeps the
+    /// rate the file had.
+    pub source_fps: f64,
     /// Things the user should know (e.g. a segmentation that was derived).
     pub notes: Vec<String>,
+    /// Things that may be wrong with the input but did not stop the load
+    /// (e.g. more betas than the model has shape directions).
+    pub warnings: Vec<String>,
 }
 
 /// Loads any supported motion file, chosen by its extension.

@@ -162,5 +162,11 @@ fn read(path: &Path, options: &LoadOptions) -> Result<LoadedMotion, LoadErrorKin
             Segmentation::from_labels(&parts.values, motion.faces(), motion.vertex_count())?;
         motion = motion.with_segmentation(segmentation)?;
     }
-    Ok(LoadedMotion { motion, up, notes })
+    Ok(LoadedMotion {
+        source_fps: motion.fps(),
+        motion,
+        up,
+        notes,
+        warnings: Vec::new(),
+    })
 }
