@@ -512,15 +512,7 @@ pub(crate) fn read(path: &Path, options: &LoadOptions) -> Result<LoadedMotion, L
     }
 
     let up = options.up.unwrap_or(UpAxis::Z);
-    let rotate = |values: Vec<f32>| -> Vec<f32> {
-        match up {
-            UpAxis::Z => values,
-            UpAxis::Y => values
-                .chunks_exact(3)
-                .flat_map(|p| up.to_z_up([p[0], p[1], p[2]]))
-                .collect(),
-        }
-    };
+    let rotate = |values: Vec<f32>| up.flat_to_z_up(values);
     if up == UpAxis::Y {
         notes.push("--up y: rotated to z-up: (x, y, z) -> (x, -z, y)".to_string());
     }

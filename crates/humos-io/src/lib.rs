@@ -25,6 +25,7 @@ pub mod bvh_motion;
 pub mod default_body;
 mod error;
 mod npy;
+mod npz_write;
 pub mod segmentation_json;
 pub mod smpl_model;
 pub mod vertex_npz;
@@ -50,6 +51,18 @@ impl UpAxis {
         match self {
             UpAxis::Z => [x, y, z],
             UpAxis::Y => [x, -z, y],
+        }
+    }
+
+    /// Rotates a flat `(N, 3)` buffer of this axis convention into z up
+    /// (returned unchanged for z-up sources).
+    pub fn flat_to_z_up(self, values: Vec<f32>) -> Vec<f32> {
+        match self {
+            UpAxis::Z => values,
+            UpAxis::Y => values
+                .chunks_exact(3)
+                .flat_map(|p| self.to_z_up([p[0], p[1], p[2]]))
+                .collect(),
         }
     }
 }

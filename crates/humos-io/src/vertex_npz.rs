@@ -112,15 +112,7 @@ fn read(path: &Path, options: &LoadOptions) -> Result<LoadedMotion, LoadErrorKin
             }
         },
     };
-    let rotate = |values: Vec<f32>| -> Vec<f32> {
-        match up {
-            UpAxis::Z => values,
-            UpAxis::Y => values
-                .chunks_exact(3)
-                .flat_map(|p| up.to_z_up([p[0], p[1], p[2]]))
-                .collect(),
-        }
-    };
+    let rotate = |values: Vec<f32>| up.flat_to_z_up(values);
 
     let mut motion = Motion::new(rotate(vertices.values), frames, faces, fps)?;
     let mut notes = Vec::new();

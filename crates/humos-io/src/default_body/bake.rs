@@ -28,12 +28,13 @@
 
 use std::collections::BTreeMap;
 use std::io::{BufRead, BufReader, Cursor, Write};
+
+use crate::npz_write::NpzOut;
 use std::path::{Path, PathBuf};
 
 use humos_core::body::makehuman::{
     GENDER_PARTS, HEIGHT_PARTS, LEVEL_PARTS, MacroPart, MacroTargetKind,
 };
-use npyz::WriterBuilder;
 use serde_json::Value;
 
 /// The quantum of the stored target offsets (metres): 0.1 mm.
@@ -221,73 +222,6 @@ fn quantise(x_m: f64, path: &Path) -> Result<i16, BakeError> {
         ));
     }
     Ok(q as i16)
-}
-
-/// An npz being written, deterministically (fixed timestamps, deflate).
-struct NpzOut {
-    writer: npyz::npz::NpzWriter<Cursor<Vec<u8>>>,
-}
-
-fn options() -> npyz::zip::write::FileOptions {
-    npyz::zip::write::FileOptions::default()
-        .compression_method(npyz::zip::CompressionMethod::Deflated)
-        .compression_level(Some(9))
-        .last_modified_time(npyz::zip::DateTime::default())
-}
-
-impl NpzOut {
-    fn new() -> Self {
-        Self {
-            writer: npyz::npz::NpzWriter::new(Cursor::new(Vec::new())),
-        }
-    }
-
-    fn array<T: npyz::AutoSerialize + Copy>(
-        &mut self,
-        name: &str,
-        shape: &[usize],
-        data: &[T],
-    ) -> std::io::Result<()> {
-        let shape: Vec<u64> = shape.iter().map(|&d| d as u64).collect();
-        let mut w = self
-            .writer
-            .array::<T>(name, options())?
-            .default_dtype()
-            .shape(&shape)
-            .begin_nd()?;
-        w.extend(data.iter().copied())?;
-        w.finish()
-    }
-
-    fn strings(&mut self, name: &str, data: &[String]) -> std::io::Result<()> {
-        let width = data
-            .iter()
-            .map(|s| s.chars().count())
-            .max()
-            .unwrap_or(1)
-            .max(1);
-        let dtype = npyz::DType::Plain(
-            format!("<U{width}")
-                .parse()
-                .map_err(|e| std::io::Error::other(format!("{e}")))?,
-        );
-        let mut w = self
-            .writer
-            .array::<str>(name, options())?
-            .dtype(dtype)
-            .shape(&[data.len() as u64])
-            .begin_nd()?;
-        for s in data {
-            w.push(s.as_str())?;
-        }
-        w.finish()
-    }
-
-    fn finish(self) -> std::io::Result<Vec<u8>> {
-        let mut writer = self.writer;
-        let cursor = writer.zip_writer().finish()?;
-        Ok(cursor.into_inner())
-    }
 }
 
 /// Bakes the asset from `source` (the anny folder) and returns the npz bytes.
@@ -620,7 +554,7 @@ pub fn bake(source: &Path) -> Result<Vec<u8>, BakeError> {
     }
 
     let out_err = |e: std::io::Error| err(Path::new("<npz>"), e);
-    let mut out = NpzOut::new();
+    let mut out = NpzOut::new(Cursor::new(Vec::new()));
     let v = vertices_m.len();
     let flat32 = |p: &[[f64; 3]]| -> Vec<f32> { p.iter().flatten().map(|&x| x as f32).collect() };
     out.array("vertices", &[v, 3], &flat32(&vertices_m))
@@ -660,7 +594,7 @@ pub fn bake(source: &Path) -> Result<Vec<u8>, BakeError> {
         .map_err(out_err)?;
     out.array("delta_unit_m", &[], &[DELTA_UNIT_M])
         .map_err(out_err)?;
-    out.finish().map_err(out_err)
+    Ok(out.finish().map_err(out_err)?.into_inner())
 }
 
 /// Bakes `source` into the file `output` (parent folders created).

@@ -19,14 +19,16 @@
 pub mod bake;
 
 use std::io::Cursor;
+use std::io::Write;
 use std::path::Path;
+
+use crate::npz_write::NpzOut;
 use std::sync::{Arc, OnceLock};
 
 use humos_core::body::default_body::{Bone, MacroTarget};
 use humos_core::body::makehuman::MacroTargetKind;
 use humos_core::body::{BodyShape, DefaultBody, ShapedBody, SkinWeights};
 use humos_core::{Joints, Motion, Segmentation};
-use npyz::WriterBuilder;
 use npyz::npz::NpzArchive;
 
 use crate::error::{LoadError, LoadErrorKind};
@@ -268,85 +270,28 @@ pub fn rest_motion(shape: &BodyShape, frames: usize, fps: f64) -> Result<Motion,
 /// # Errors
 /// The file cannot be written.
 pub fn save_vertex_npz(path: &Path, motion: &Motion) -> std::io::Result<()> {
-    let opts = || {
-        npyz::zip::write::FileOptions::default()
-            .compression_method(npyz::zip::CompressionMethod::Deflated)
-    };
-    let mut npz = npyz::npz::NpzWriter::create(path)?;
-    let t = motion.frame_count() as u64;
-    let mut w = npz
-        .array::<f32>("vertices", opts())?
-        .default_dtype()
-        .shape(&[t, motion.vertex_count() as u64, 3])
-        .begin_nd()?;
-    w.extend(motion.positions().iter().copied())?;
-    w.finish()?;
-    let mut w = npz
-        .array::<i32>("faces", opts())?
-        .default_dtype()
-        .shape(&[motion.faces().len() as u64, 3])
-        .begin_nd()?;
-    w.extend(motion.faces().iter().flatten().map(|&i| i as i32))?;
-    w.finish()?;
+    let mut npz = NpzOut::new(std::io::BufWriter::new(std::fs::File::create(path)?));
+    let t = motion.frame_count();
+    npz.array(
+        "vertices",
+        &[t, motion.vertex_count(), 3],
+        motion.positions(),
+    )?;
+    let faces: Vec<i32> = motion.faces().iter().flatten().map(|&i| i as i32).collect();
+    npz.array("faces", &[motion.faces().len(), 3], &faces)?;
     if let Some(seg) = motion.segmentation() {
         let labels: Vec<u8> = (0..seg.face_count())
             .map(|f| seg.face_part(f).map_or(9, |p| p.index() as u8))
             .collect();
-        let mut w = npz
-            .array::<u8>("parts", opts())?
-            .default_dtype()
-            .shape(&[labels.len() as u64])
-            .begin_nd()?;
-        w.extend(labels)?;
-        w.finish()?;
+        npz.array("parts", &[labels.len()], &labels)?;
     }
     if let Some(joints) = motion.joints() {
-        let mut w = npz
-            .array::<f32>("joints", opts())?
-            .default_dtype()
-            .shape(&[t, joints.count() as u64, 3])
-            .begin_nd()?;
-        w.extend(joints.positions().iter().copied())?;
-        w.finish()?;
+        npz.array("joints", &[t, joints.count(), 3], joints.positions())?;
         if let Some(names) = joints.names() {
-            write_strings(&mut npz, "joint_names", names)?;
+            npz.strings("joint_names", names)?;
         }
     }
-    let mut w = npz
-        .array::<f64>("fps", opts())?
-        .default_dtype()
-        .shape(&[])
-        .begin_nd()?;
-    w.push(&motion.fps())?;
-    w.finish()?;
-    write_strings(&mut npz, "up", &["z".to_string()])?;
-    npz.zip_writer().finish()?;
-    Ok(())
-}
-
-fn write_strings<W: std::io::Write + std::io::Seek>(
-    npz: &mut npyz::npz::NpzWriter<W>,
-    name: &str,
-    data: &[String],
-) -> std::io::Result<()> {
-    let width = data
-        .iter()
-        .map(|s| s.chars().count())
-        .max()
-        .unwrap_or(1)
-        .max(1);
-    let dtype = npyz::DType::Plain(
-        format!("<U{width}")
-            .parse()
-            .map_err(|e| std::io::Error::other(format!("{e}")))?,
-    );
-    let mut w = npz
-        .array::<str>(name, Default::default())?
-        .dtype(dtype)
-        .shape(&[data.len() as u64])
-        .begin_nd()?;
-    for s in data {
-        w.push(s.as_str())?;
-    }
-    w.finish()
+    npz.array("fps", &[], &[motion.fps()])?;
+    npz.strings("up", &["z".to_string()])?;
+    npz.finish()?.flush()
 }
