@@ -24,6 +24,8 @@
 //!   and closed forms, model-file layouts, AMASS / HUMOS-layout motions, and
 //!   named errors for bad models and motions (synthetic models in
 //!   `smpl_fixture.rs`).
+//! - `gltf`: glTF animations: the Khronos samples sampled, skinned and scored;
+//!   GLB and external buffers, the solid-CoM path of unmapped rigs, errors.
 //! - `bvh`: the CMU BVH clips: sizes, skeleton, z-up metres, T-pose, CRLF,
 //!   errors naming file and line; retargeting a clip onto a scaled skeleton.
 
@@ -32,6 +34,7 @@ mod default_body;
 mod dynamics;
 mod errors;
 mod examples;
+mod gltf;
 mod invariance;
 mod reference;
 mod resampling;

@@ -34,7 +34,7 @@ pub enum Command {
 /// `humos eval FILE...`.
 #[derive(Debug, Args)]
 pub struct EvalArgs {
-    /// Motion files to score (npz vertex sequences); scored in parallel,
+    /// Motion files to score (npz, BVH, glTF .gltf/.glb); scored in parallel,
     /// reported in the order given.
     #[arg(value_name = "FILE", required = true)]
     pub files: Vec<PathBuf>,
@@ -59,6 +59,24 @@ pub struct EvalArgs {
     /// The default body that BVH files drive.
     #[command(flatten)]
     pub bvh: BvhArgs,
+
+    /// Which animation of a glTF file, and how its bones map to parts.
+    #[command(flatten)]
+    pub gltf: GltfArgs,
+}
+
+/// How glTF files are read.
+#[derive(Debug, Args)]
+#[command(next_help_heading = "glTF animations")]
+pub struct GltfArgs {
+    /// The animation to score, by name or index (default: the first).
+    #[arg(long, value_name = "NAME|INDEX")]
+    pub animation: Option<String>,
+
+    /// JSON `{bone name: part name}` (parts as METRICS.md spells them:
+    /// head, rightBicep, ..., torso) overriding the built-in bone names.
+    #[arg(long, value_name = "FILE")]
+    pub joint_map: Option<PathBuf>,
 }
 
 /// How BVH files are read and which default body they drive.

@@ -39,6 +39,8 @@ pub fn run(args: &EvalArgs) -> anyhow::Result<ExitStatus> {
         eval_fps: evaluator.protocol().eval_fps,
         body_shape: args.bvh.shape.to_shape(),
         skip_tpose: args.bvh.skip_tpose.to_option(),
+        animation: args.gltf.animation.clone(),
+        joint_map: args.gltf.joint_map.clone(),
     };
     // `collect` on an indexed parallel iterator keeps the input order, so
     // the output does not depend on the thread count or scheduling.

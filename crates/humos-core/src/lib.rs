@@ -9,6 +9,7 @@
 //! | [`segmentation`] | 1 | the ten body parts, from labels, vertex lists or skinning weights |
 //! | [`volume`] | 2 | close-translate-fill part volumes |
 //! | [`mass`] | 3 | per-vertex mass and the centre of mass |
+//! | [`solid`] | 3 | the uniform-solid mass of a body whose parts are unknown |
 //! | [`zmp`] | 4 | the zero moment point |
 //! | [`sampling`], [`pressure`] | 5 | surface samples and the pressure-field centre of pressure |
 //! | [`contact`], [`hull`], [`support`] | 6 | contact vertices, the base-of-support hull, signed distance |
@@ -51,6 +52,7 @@ pub mod resample;
 pub mod result;
 pub mod sampling;
 pub mod segmentation;
+pub mod solid;
 pub mod support;
 pub mod volume;
 pub mod zmp;

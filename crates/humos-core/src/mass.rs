@@ -4,12 +4,16 @@
 //! among the part's vertices (the authors' code; the paper's equation 1 omits
 //! the division). Scaled so the weights sum to the body mass m, they are the
 //! point masses `m_v` of the ZMP's angular momentum.
+//!
+//! A [`SegmentationSource::SolidBody`] segmentation (a rig whose bones map to
+//! no part) is weighed instead as the uniform solid the closed mesh encloses
+//! ([`crate::solid`]): exact for the CoM on frame 0.
 
 use glam::DVec3;
 
 use crate::error::Error;
-use crate::mesh::vertex;
-use crate::segmentation::{Part, Segmentation};
+use crate::mesh::{Face, vertex};
+use crate::segmentation::{Part, Segmentation, SegmentationSource};
 use crate::volume::{CapFan, part_volume};
 
 /// The body's mass distribution, fixed for a sequence from its frame 0.
@@ -23,7 +27,9 @@ pub struct MassModel {
 impl MassModel {
     /// Part volumes from `rest_positions` (flat `(V, 3)`, metres: frame 0 of
     /// the sequence), closed with `fan`, and the vertex masses summing to
-    /// `mass_kg`.
+    /// `mass_kg`. A [`SegmentationSource::SolidBody`] segmentation is
+    /// weighed by [`MassModel::solid`] instead (`fan` does not apply: the
+    /// solid is closed with complete fans).
     ///
     /// # Errors
     /// [`Error::ZeroMass`] if every part has zero volume.
@@ -33,6 +39,13 @@ impl MassModel {
         fan: CapFan,
         mass_kg: f64,
     ) -> Result<Self, Error> {
+        if segmentation.source() == SegmentationSource::SolidBody {
+            return Self::solid(
+                rest_positions,
+                &segmentation.part(Part::Torso).faces,
+                mass_kg,
+            );
+        }
         let mut part_volumes_m3 = [0.0; 10];
         for part in Part::ALL {
             part_volumes_m3[part.index()] =
@@ -64,6 +77,26 @@ impl MassModel {
         Ok(Self {
             part_volumes_m3,
             vertex_mass_kg,
+            mass_kg,
+        })
+    }
+
+    /// The uniform solid enclosed by `faces` at `rest_positions` (flat
+    /// `(V, 3)`, metres: frame 0), its mass `mass_kg` lumped onto the
+    /// vertices so that `sum m_v x_v / m` is the solid's exact centroid
+    /// ([`crate::solid::solid_vertex_weights`]); the whole volume is
+    /// reported as the torso's.
+    ///
+    /// # Errors
+    /// [`Error::ZeroMass`] if the surface encloses no volume.
+    pub fn solid(rest_positions: &[f32], faces: &[Face], mass_kg: f64) -> Result<Self, Error> {
+        let (volume_m3, weights) =
+            crate::solid::solid_vertex_weights(rest_positions, faces).ok_or(Error::ZeroMass)?;
+        let mut part_volumes_m3 = [0.0; 10];
+        part_volumes_m3[Part::Torso.index()] = volume_m3;
+        Ok(Self {
+            part_volumes_m3,
+            vertex_mass_kg: weights.iter().map(|w| w * mass_kg).collect(),
             mass_kg,
         })
     }

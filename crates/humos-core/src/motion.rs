@@ -202,6 +202,19 @@ const FOOT_NAME_CONVENTIONS: &[[&str; 4]] = &[
     ["LeftFoot", "LeftToeBase", "RightFoot", "RightToeBase"],
     // MakeHuman default rig.
     ["foot.L", "toe1-1.L", "foot.R", "toe1-1.R"],
+    // The Khronos glTF sample rig (RiggedFigure, CesiumMan): ankle, toe.
+    [
+        "leg_joint_L_3",
+        "leg_joint_L_5",
+        "leg_joint_R_3",
+        "leg_joint_R_5",
+    ],
+    [
+        "Skeleton_leg_joint_L_3",
+        "Skeleton_leg_joint_L_5",
+        "Skeleton_leg_joint_R_3",
+        "Skeleton_leg_joint_R_5",
+    ],
 ];
 
 /// Indices of the SMPL foot joints, used when 22 or more joints have no names.

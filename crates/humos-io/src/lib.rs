@@ -11,6 +11,7 @@
 //! | SMPL-family parameters (AMASS, HUMOS layout) in npz | [`amass`] |
 //! | SMPL, SMPL-H, SMPL-X model files (`smplx` package npz) | [`smpl_model`] |
 //! | BVH motion capture, driving the open default body | [`bvh_motion`] ([`bvh`], [`default_body`]) |
+//! | glTF 2.0 skinned, animated meshes (.gltf, .glb) | [`gltf_motion`] |
 //!
 //! ```no_run
 //! let loaded = humos_io::load_motion("walk.npz".as_ref(), &humos_io::LoadOptions::default())?;
@@ -24,6 +25,7 @@ pub mod bvh;
 pub mod bvh_motion;
 pub mod default_body;
 mod error;
+pub mod gltf_motion;
 mod npy;
 mod npz_write;
 pub mod segmentation_json;
@@ -92,6 +94,11 @@ pub struct LoadOptions {
     pub body_shape: humos_core::body::BodyShape,
     /// BVH: whether frame 0 is a T-pose to drop (`None`: detect it).
     pub skip_tpose: Option<bool>,
+    /// glTF: the animation to sample, by name or index (`None`: the first).
+    pub animation: Option<String>,
+    /// glTF: `--joint-map FILE`, a JSON `{bone name: part name}` that
+    /// overrides the built-in bone-name mapping of the segmentation.
+    pub joint_map: Option<PathBuf>,
 }
 
 /// A loaded motion with what the loader did to it.
@@ -126,6 +133,7 @@ pub fn load_motion(path: &Path, options: &LoadOptions) -> Result<LoadedMotion, L
     match extension.as_deref() {
         Some("npz") => vertex_npz::load(path, options),
         Some("bvh") => bvh_motion::load(path, options),
+        Some("gltf" | "glb") => gltf_motion::load(path, options),
         _ => Err(LoadError::new(
             path,
             LoadErrorKind::UnknownFormat {
@@ -136,4 +144,4 @@ pub fn load_motion(path: &Path, options: &LoadOptions) -> Result<LoadedMotion, L
 }
 
 /// The file extensions [`load_motion`] reads.
-pub const SUPPORTED_EXTENSIONS: &[&str] = &["npz", "bvh"];
+pub const SUPPORTED_EXTENSIONS: &[&str] = &["npz", "bvh", "gltf", "glb"];

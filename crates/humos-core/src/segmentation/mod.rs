@@ -171,6 +171,10 @@ pub enum SegmentationSource {
     VertexLists,
     /// Derived from skinning weights and joint names.
     SkinningWeights,
+    /// No parts could be known (bones that map to no body part): every face
+    /// is torso and the mass is that of the uniform solid the closed mesh
+    /// encloses ([`crate::solid`]), not the METRICS.md 3 part weights.
+    SolidBody,
 }
 
 /// One part's topology: its faces, its vertices and its boundary loops.
@@ -430,6 +434,22 @@ impl Segmentation {
         )
     }
 
+    /// The solid-body fallback ([`SegmentationSource::SolidBody`]): every
+    /// face in one part (torso), for a mesh whose bones cannot be mapped to
+    /// parts. [`crate::mass::MassModel::new`] then weighs the vertices by the
+    /// uniform solid the closed mesh encloses ([`crate::solid`]).
+    ///
+    /// # Errors
+    /// A face index out of range.
+    pub fn single_solid(faces: &[Face], vertex_count: usize) -> Result<Self, SegmentationError> {
+        Self::from_face_parts(
+            vec![Some(Part::Torso); faces.len()],
+            faces,
+            vertex_count,
+            SegmentationSource::SolidBody,
+        )
+    }
+
     fn from_face_parts(
         face_parts: Vec<Option<Part>>,
         faces: &[Face],
@@ -497,7 +517,11 @@ impl Segmentation {
     }
 
     /// Parts with no faces (a legs-only mesh has no head); their mass is zero.
+    /// A [`SegmentationSource::SolidBody`] has no parts to miss: none.
     pub fn empty_parts(&self) -> Vec<Part> {
+        if self.source == SegmentationSource::SolidBody {
+            return Vec::new();
+        }
         Part::ALL
             .into_iter()
             .filter(|p| self.parts[p.index()].faces.is_empty())
