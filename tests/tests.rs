@@ -24,10 +24,11 @@
 //!   and closed forms, model-file layouts, AMASS / HUMOS-layout motions, and
 //!   named errors for bad models and motions (synthetic models in
 //!   `smpl_fixture.rs`).
-//! - `gltf`: glTF animations: the Khronos samples sampled, skinned and scored;
-//!   GLB and external buffers, the solid-CoM path of unmapped rigs, errors.
 //! - `bvh`: the CMU BVH clips: sizes, skeleton, z-up metres, T-pose, CRLF,
 //!   errors naming file and line; retargeting a clip onto a scaled skeleton.
+//! - `ground`: uneven ground (8): scene meshes, heights, support planes.
+//! - `gltf`: glTF animations: the Khronos samples sampled, skinned and scored;
+//!   GLB and external buffers, the solid-CoM path of unmapped rigs, errors.
 
 mod bvh;
 mod default_body;
@@ -35,6 +36,7 @@ mod dynamics;
 mod errors;
 mod examples;
 mod gltf;
+mod ground;
 mod invariance;
 mod reference;
 mod resampling;

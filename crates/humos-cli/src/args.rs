@@ -63,6 +63,53 @@ pub struct EvalArgs {
     /// Which animation of a glTF file, and how its bones map to parts.
     #[command(flatten)]
     pub gltf: GltfArgs,
+
+    /// The ground: the plane or a scene mesh.
+    #[command(flatten)]
+    pub ground: GroundArgs,
+}
+
+/// What the body stands on (METRICS.md 8).
+#[derive(Debug, Args)]
+#[command(next_help_heading = "Ground")]
+pub struct GroundArgs {
+    /// `plane`: the horizontal plane z = 0 (or z = --ground-height); or a
+    /// static scene mesh (.obj, .gltf, .glb: stairs, slopes, platforms),
+    /// loaded and put under a BVH once for the whole batch. Heights are
+    /// then measured to the scene along vertical rays, and ZMP, CoP and base
+    /// of support live in each frame's support plane. (A file called
+    /// `plane`: write `./plane`.)
+    #[arg(long, value_name = "plane|FILE", default_value = "plane", value_parser = ground_arg)]
+    pub ground: GroundArg,
+
+    /// Height of the plane ground, in metres [default: 0].
+    #[arg(long, value_name = "M", allow_negative_numbers = true, value_parser = parse_f64)]
+    pub ground_height: Option<f64>,
+
+    /// Up axis of the scene file [default: y, as glTF defines it and most
+    /// OBJ exporters write; y up is rotated to z up].
+    #[arg(long, value_enum, value_name = "AXIS")]
+    pub ground_up: Option<UpArg>,
+}
+
+/// What `--ground` accepts.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum GroundArg {
+    /// The horizontal plane.
+    Plane,
+    /// A scene mesh file.
+    Scene(PathBuf),
+}
+
+/// `plane` (any case) or a file.
+fn ground_arg(text: &str) -> Result<GroundArg, String> {
+    if text.eq_ignore_ascii_case("plane") {
+        Ok(GroundArg::Plane)
+    } else if text.is_empty() {
+        Err("expected `plane` or a scene file".into())
+    } else {
+        Ok(GroundArg::Scene(PathBuf::from(text)))
+    }
 }
 
 /// How glTF files are read.

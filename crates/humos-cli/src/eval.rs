@@ -14,7 +14,7 @@ use humos_io::{LoadOptions, load_motion};
 use rayon::prelude::*;
 
 use crate::args::EvalArgs;
-use crate::report::{Failure, FileReport, Report, Scored};
+use crate::report::{Failure, FileReport, GroundRecord, Report, Scored};
 use crate::{ExitStatus, messages, output, protocol};
 
 /// Runs `humos eval`.
@@ -27,6 +27,17 @@ use crate::{ExitStatus, messages, output, protocol};
 pub fn run(args: &EvalArgs) -> anyhow::Result<ExitStatus> {
     let evaluator =
         Evaluator::new(protocol::from_args(&args.protocol)).context("invalid protocol")?;
+    // The scene (if any) is loaded and its BVH built once; every file's
+    // evaluation shares it.
+    let ground = crate::ground::from_args(&args.ground)?;
+    let evaluator = evaluator
+        .with_ground(ground.ground.clone())
+        .context("invalid ground")?;
+    if let GroundRecord::Scene { file, .. } = &ground.record {
+        for note in &ground.notes {
+            messages::note(file, note);
+        }
+    }
     let options = LoadOptions {
         input_fps: args.input_fps,
         body_models: args.smpl.body_models.clone(),
@@ -52,7 +63,7 @@ pub fn run(args: &EvalArgs) -> anyhow::Result<ExitStatus> {
             outcome: score_guarded(path, &options, &evaluator).map_err(|error| Failure { error }),
         })
         .collect();
-    let report = Report::new(evaluator.protocol().clone(), files);
+    let report = Report::new(evaluator.protocol().clone(), files).with_ground(ground.record);
 
     for file in &report.files {
         match &file.outcome {

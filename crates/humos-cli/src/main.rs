@@ -9,6 +9,7 @@
 mod args;
 mod body;
 mod eval;
+mod ground;
 mod messages;
 mod output;
 mod protocol;

@@ -15,6 +15,34 @@ pub struct Report {
     /// The metrics pooled over every scored file's frames (METRICS.md 7);
     /// `None` when no file was scored.
     pub aggregate: Option<DatasetAggregate>,
+    /// The ground every file was scored on.
+    pub ground: GroundRecord,
+}
+
+/// The ground of a batch, as the outputs record it.
+#[derive(Debug, Clone, PartialEq)]
+pub enum GroundRecord {
+    /// The horizontal plane z = `height_m`.
+    Plane {
+        /// Its height (m).
+        height_m: f64,
+    },
+    /// A scene mesh.
+    Scene {
+        /// The file as the user named it.
+        file: String,
+        /// Its triangles (vertical ones included).
+        triangles: usize,
+        /// The up axis it was read with (`y` or `z`).
+        up: &'static str,
+    },
+}
+
+impl GroundRecord {
+    /// Whether this is the paper's ground, the plane z = 0.
+    pub fn is_flat(&self) -> bool {
+        *self == GroundRecord::Plane { height_m: 0.0 }
+    }
 }
 
 /// One input file and what became of it.
@@ -108,7 +136,14 @@ impl Report {
             protocol,
             files,
             aggregate,
+            ground: GroundRecord::Plane { height_m: 0.0 },
         }
+    }
+
+    /// The report with the batch's ground recorded.
+    pub fn with_ground(mut self, ground: GroundRecord) -> Self {
+        self.ground = ground;
+        self
     }
 
     /// The scored files, in input order.

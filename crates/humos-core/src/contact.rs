@@ -1,6 +1,8 @@
 //! Contact vertices of a frame (METRICS.md 6): low and nearly still.
 
-use glam::DVec2;
+use glam::{DVec2, DVec3};
+
+use crate::ground::GroundHeight;
 
 /// The contact rule's thresholds.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -28,5 +30,38 @@ impl ContactRule {
             }
         }
         out.len() - before
+    }
+
+    /// The contact vertices of `frame` over uneven ground (METRICS.md 8):
+    /// height above the ground `heights[v]` (one per vertex, see
+    /// [`crate::ground::Ground::height`]) below `height_m`, and the same 3-D
+    /// displacement rule as [`ContactRule::collect`]. Appends each contact
+    /// vertex's world position to `contacts` and, when it is over (or under)
+    /// the ground itself, its ground point `x - h z` to `ground_points`.
+    /// Returns how many contact vertices there were.
+    pub fn collect_on_ground(
+        &self,
+        frame: &[f32],
+        neighbour: &[f32],
+        heights: &[GroundHeight],
+        contacts: &mut Vec<DVec3>,
+        ground_points: &mut Vec<DVec3>,
+    ) -> usize {
+        let before = contacts.len();
+        for ((p, q), h) in frame
+            .chunks_exact(3)
+            .zip(neighbour.chunks_exact(3))
+            .zip(heights)
+        {
+            if h.height_m < self.height_m {
+                let d = [0, 1, 2].map(|k| f64::from(q[k]) - f64::from(p[k]));
+                if (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt() < self.displacement_m {
+                    let x = DVec3::new(f64::from(p[0]), f64::from(p[1]), f64::from(p[2]));
+                    contacts.push(x);
+                    ground_points.extend(h.ground_point(x));
+                }
+            }
+        }
+        contacts.len() - before
     }
 }

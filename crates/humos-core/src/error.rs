@@ -3,6 +3,7 @@
 //! Every message names the offending field, what it holds and what was
 //! expected, so that a loader can prefix the file name and hand it to a user.
 
+use crate::ground::GroundError;
 use crate::motion::MotionError;
 use crate::protocol::ProtocolError;
 use crate::segmentation::SegmentationError;
@@ -20,6 +21,9 @@ pub enum Error {
     /// A protocol name or parameter is invalid.
     #[error(transparent)]
     Protocol(#[from] ProtocolError),
+    /// The ground cannot be used (an empty scene, a non-finite height).
+    #[error(transparent)]
+    Ground(#[from] GroundError),
     /// The motion has too few frames for the ZMP (second differences need
     /// three frames).
     #[error(

@@ -14,6 +14,7 @@
 //! | [`sampling`], [`pressure`] | 5 | surface samples and the pressure-field centre of pressure |
 //! | [`contact`], [`hull`], [`support`] | 6 | contact vertices, the base-of-support hull, signed distance |
 //! | [`metrics`] | 7 | penetrate, float, skate, dynamic stability, BoS distance |
+//! | [`ground`] | 8 | the ground plane or a scene mesh (BVH height queries), support planes |
 //! | [`evaluate`] | all | the pipeline: a [`Motion`] and a [`Protocol`] in, a [`SequenceResult`] out |
 //!
 //! Frame and units everywhere: right-handed, **z up**, metres, seconds,
@@ -41,6 +42,7 @@ pub mod contact;
 pub mod error;
 pub mod evaluate;
 mod fast_exp;
+pub mod ground;
 pub mod hull;
 pub mod mass;
 pub mod mesh;
@@ -59,6 +61,7 @@ pub mod zmp;
 
 pub use error::Error;
 pub use evaluate::{Evaluator, evaluate};
+pub use ground::Ground;
 pub use motion::{FootPoints, Joints, Motion};
 pub use protocol::Protocol;
 pub use result::{DatasetAggregate, SequenceResult, TableMetrics, Warning};

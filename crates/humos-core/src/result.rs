@@ -4,6 +4,7 @@
 
 use glam::{DVec2, DVec3};
 
+use crate::ground::SupportPlane;
 use crate::hull::ConvexHull2;
 use crate::metrics::{DynamicsStats, FootStep, GroundStats, SkateStats, StabilityStats};
 use crate::segmentation::{Part, SegmentationSource};
@@ -94,6 +95,13 @@ pub struct FrameSeries {
     /// Per adjacent frame pair (T - 1 entries), the four foot points (left
     /// ankle, left toe, right ankle, right toe); empty without foot points.
     pub foot_steps: Vec<[FootStep; 4]>,
+    /// Uneven ground (METRICS.md 8): each frame's support plane, in which
+    /// that frame's ZMP, CoP and base of support were computed. Empty on the
+    /// plane z = 0. There, `zmp_m` and `cop_m` are the world (x, y) of those
+    /// points of the support plane, `zmin_m` is the lowest height above the
+    /// ground, and `hulls` are in the plane's 2-D coordinates
+    /// ([`SupportPlane::to_plane`]; world x, y for a horizontal plane).
+    pub support_planes: Vec<SupportPlane>,
 }
 
 /// Something the caller should know about an evaluation that still succeeded.
@@ -106,6 +114,15 @@ pub enum Warning {
     UnassignedFaces(usize),
     /// No foot points among the joints (or no joints): skate is undefined.
     NoFootPoints,
+    /// Uneven ground: in this many frames some vertex was off the scene (its
+    /// vertical line missed every triangle), so its height was measured to
+    /// the scene's floor plane (METRICS.md 8, docs/metrics.md). Only
+    /// vertices whose height matters are checked: those that could be in
+    /// contact (within the contact height of the scene's top) or the lowest.
+    OffScene {
+        /// Frames with at least one vertex off the scene.
+        frames: usize,
+    },
 }
 
 impl std::fmt::Display for Warning {
@@ -121,6 +138,10 @@ impl std::fmt::Display for Warning {
             Warning::NoFootPoints => write!(
                 f,
                 "no foot joints (left/right ankle and toe) found: skate is undefined"
+            ),
+            Warning::OffScene { frames } => write!(
+                f,
+                "in {frames} frame(s) part of the body is off the scene mesh: heights there are measured to the plane through the scene's lowest point"
             ),
         }
     }

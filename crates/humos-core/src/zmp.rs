@@ -12,6 +12,7 @@
 
 use glam::{DVec2, DVec3};
 
+use crate::ground::SupportPlane;
 use crate::mesh::vertex;
 use crate::protocol::ZmpDenominator;
 
@@ -83,4 +84,56 @@ pub fn angular_momentum_rate(
             (x - com_m).cross(m * a)
         })
         .sum()
+}
+
+/// The ZMP on a support plane (METRICS.md 4 and 8), as a world point of the
+/// plane (metres, z up). Same inputs as [`zero_moment_point`], plus the plane
+/// with unit normal n (pointing up) through the frame's ground points.
+///
+/// With P the projection of the CoM G onto the plane along n, s = (G - P) . n
+/// the CoM's height above it, F = m (a_G - g_vec) the ground reaction force
+/// (g_vec = (0, 0, -g)) and its in-plane part F_t = F - (F . n) n, the ZMP is
+/// the point of the plane where the ground's moment has no in-plane part:
+///
+/// `ZMP = P + (n x Hdot - s F_t) / D`,
+///
+/// with `D = F . n = m (g n_z + a_G . n)` (`exact`) or, carrying the authors'
+/// sign slip over (`humos`), `D = m (g n_z - a_G . n) + 1e-6`. For n = z
+/// through the origin this is [`zero_moment_point`] (docs/metrics.md has the
+/// derivation).
+///
+/// ```
+/// use glam::DVec3;
+/// use humos_core::ground::SupportPlane;
+/// use humos_core::protocol::ZmpDenominator;
+/// use humos_core::zmp::zero_moment_point_on_plane;
+/// // At rest on a 30-degree slope, the ZMP is straight below the CoM (gravity
+/// // alone: the reaction is vertical), not along the normal.
+/// let n = DVec3::new(-0.5, 0.0, 3f64.sqrt() / 2.0);
+/// let slope = SupportPlane::through(DVec3::ZERO, n).unwrap();
+/// let zmp = zero_moment_point_on_plane(DVec3::new(1.0, 0.0, 1.5), DVec3::ZERO, DVec3::ZERO,
+///                                      72.4, 9.8, ZmpDenominator::Textbook, &slope);
+/// assert!((zmp - DVec3::new(1.0, 0.0, 1.0 / 3f64.sqrt())).length() < 1e-12);
+/// ```
+pub fn zero_moment_point_on_plane(
+    com_m: DVec3,
+    com_accel_m_s2: DVec3,
+    hdot_n_m: DVec3,
+    mass_kg: f64,
+    gravity_m_s2: f64,
+    denominator: ZmpDenominator,
+    plane: &SupportPlane,
+) -> DVec3 {
+    let n = plane.normal;
+    let s = plane.height_of(com_m);
+    let p = com_m - s * n;
+    let force = mass_kg * (com_accel_m_s2 + DVec3::new(0.0, 0.0, gravity_m_s2));
+    let tangential = force - force.dot(n) * n;
+    let d = match denominator {
+        ZmpDenominator::AuthorsCode => {
+            mass_kg * (gravity_m_s2 * n.z - com_accel_m_s2.dot(n)) + AUTHORS_DENOMINATOR_EPSILON
+        }
+        ZmpDenominator::Textbook => force.dot(n),
+    };
+    p + (n.cross(hdot_n_m) - s * tangential) / d
 }

@@ -97,6 +97,10 @@ pub enum LoadErrorKind {
     /// gender in the folder, or an explicit model of another family).
     #[error("{0}")]
     NoBodyModel(String),
+    /// A scene mesh that cannot serve as ground (no triangles, a NaN
+    /// vertex).
+    #[error(transparent)]
+    Scene(#[from] humos_core::ground::GroundError),
 }
 
 impl From<humos_core::motion::MotionError> for LoadErrorKind {

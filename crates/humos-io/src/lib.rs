@@ -12,6 +12,7 @@
 //! | SMPL, SMPL-H, SMPL-X model files (`smplx` package npz) | [`smpl_model`] |
 //! | BVH motion capture, driving the open default body | [`bvh_motion`] ([`bvh`], [`default_body`]) |
 //! | glTF 2.0 skinned, animated meshes (.gltf, .glb) | [`gltf_motion`] |
+//! | scene meshes for uneven ground (.obj, .gltf, .glb) | [`scene`] |
 //!
 //! ```no_run
 //! let loaded = humos_io::load_motion("walk.npz".as_ref(), &humos_io::LoadOptions::default())?;
@@ -28,6 +29,7 @@ mod error;
 pub mod gltf_motion;
 mod npy;
 mod npz_write;
+pub mod scene;
 pub mod segmentation_json;
 pub mod smpl_model;
 pub mod vertex_npz;

@@ -9,7 +9,7 @@ use humos_core::{Protocol, TableMetrics};
 use serde::Serialize;
 
 use super::finite;
-use crate::report::{Report, Scored};
+use crate::report::{GroundRecord, Report, Scored};
 
 /// Writes the document, pretty-printed, and a final newline.
 pub fn write(report: &Report, out: &mut dyn Write) -> io::Result<()> {
@@ -22,6 +22,8 @@ pub fn write(report: &Report, out: &mut dyn Write) -> io::Result<()> {
 struct Document<'a> {
     humos_version: &'static str,
     protocol: ProtocolJson,
+    /// What the body stood on (METRICS.md 8).
+    ground: GroundJson,
     sequences: Vec<SequenceJson<'a>>,
     /// `null` when no file was scored.
     aggregate: Option<AggregateJson>,
@@ -33,6 +35,7 @@ impl<'a> Document<'a> {
         Self {
             humos_version: env!("CARGO_PKG_VERSION"),
             protocol: ProtocolJson::new(&report.protocol),
+            ground: GroundJson::new(&report.ground),
             sequences: report
                 .scored()
                 .map(|(file, scored)| SequenceJson::new(file, scored))
@@ -75,6 +78,40 @@ struct ProtocolJson {
     pressure_gamma: f64,
     cop_min_pressure: f64,
     gmof_rho: f64,
+}
+
+/// `{"kind": "plane", "height_m"}` or `{"kind": "scene", "file",
+/// "triangles", "up"}`.
+#[derive(Debug, Serialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+enum GroundJson {
+    Plane {
+        height_m: f64,
+    },
+    Scene {
+        file: String,
+        triangles: usize,
+        up: &'static str,
+    },
+}
+
+impl GroundJson {
+    fn new(ground: &GroundRecord) -> Self {
+        match ground {
+            GroundRecord::Plane { height_m } => GroundJson::Plane {
+                height_m: *height_m,
+            },
+            GroundRecord::Scene {
+                file,
+                triangles,
+                up,
+            } => GroundJson::Scene {
+                file: file.clone(),
+                triangles: *triangles,
+                up,
+            },
+        }
+    }
 }
 
 impl ProtocolJson {

@@ -8,7 +8,7 @@ use comfy_table::{CellAlignment, Table};
 use humos_core::TableMetrics;
 
 use super::finite;
-use crate::report::Report;
+use crate::report::{GroundRecord, Report};
 
 /// The column headers, units included.
 const HEADER: [&str; 10] = [
@@ -62,9 +62,17 @@ pub fn write(report: &Report, out: &mut dyn Write) -> io::Result<()> {
         Some(fps) => format!("{} fps", fps_text(fps)),
         None => "the source rate".to_string(),
     };
+    let ground = match &report.ground {
+        // The paper's ground goes without saying.
+        g if g.is_flat() => String::new(),
+        GroundRecord::Plane { height_m } => format!(", ground plane z = {height_m} m"),
+        GroundRecord::Scene {
+            file, triangles, ..
+        } => format!(", ground scene {file} ({triangles} triangles)"),
+    };
     writeln!(
         out,
-        "protocol {}, evaluated at {rate}",
+        "protocol {}, evaluated at {rate}{ground}",
         report.protocol.name
     )?;
     writeln!(out, "{table}")

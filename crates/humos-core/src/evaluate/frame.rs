@@ -68,7 +68,7 @@ impl FrameInputs<'_> {
     }
 
     /// Mass moment, pair sum (when `with_next`) and z_min of one frame.
-    fn sums(&self, frame: &[f32], next: &[f32], with_next: bool) -> (DVec3, DVec3, f64) {
+    pub(super) fn sums(&self, frame: &[f32], next: &[f32], with_next: bool) -> (DVec3, DVec3, f64) {
         let lanes = vertex_sums(
             frame,
             next,

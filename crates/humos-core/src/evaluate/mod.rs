@@ -8,8 +8,14 @@
 //!    frame alone, so any thread count gives the same bits.
 //! 4. In frame order: CoM, ZMP with edge padding (4), hull distances (6),
 //!    foot steps and the table metrics (7).
+//!
+//! On uneven ground (any ground but the plane z = 0, METRICS.md 8) step 3
+//! also takes every vertex's height above the ground and fits the frame's
+//! support plane, and ZMP, CoP and hull live in that plane ([`uneven`]); the
+//! plane z = 0 keeps the code path above unchanged.
 
 mod frame;
+mod uneven;
 
 use std::sync::Arc;
 
@@ -18,6 +24,7 @@ use rayon::prelude::*;
 
 use crate::contact::ContactRule;
 use crate::error::Error;
+use crate::ground::Ground;
 use crate::mass::MassModel;
 use crate::metrics::{DynamicsStats, FootStep, GroundStats, SkateStats, StabilityStats};
 use crate::motion::Motion;
@@ -37,6 +44,7 @@ use frame::{FrameInputs, FramePass};
 pub struct Evaluator {
     protocol: Protocol,
     pressure_samples: Option<Arc<[SurfaceSample]>>,
+    ground: Ground,
 }
 
 /// Evaluates `motion` under `protocol`: shorthand for
@@ -58,7 +66,25 @@ impl Evaluator {
         Ok(Self {
             protocol,
             pressure_samples: None,
+            ground: Ground::FLAT,
         })
+    }
+
+    /// Evaluates on `ground` instead of the plane z = 0 (METRICS.md 8). A
+    /// scene is shared, not copied: one [`Ground::Scene`] (and its BVH)
+    /// serves every motion and thread.
+    ///
+    /// # Errors
+    /// A plane height that is NaN or infinite.
+    pub fn with_ground(mut self, ground: Ground) -> Result<Self, Error> {
+        ground.validate()?;
+        self.ground = ground;
+        Ok(self)
+    }
+
+    /// The ground motions are evaluated on.
+    pub fn ground(&self) -> &Ground {
+        &self.ground
     }
 
     /// Uses these pressure points (face + barycentrics) instead of drawing
@@ -115,19 +141,15 @@ impl Evaluator {
             pressure: &pressure,
             field,
         };
+        if !self.ground.is_flat() {
+            return self.evaluate_on_ground(&motion, &inputs, &mass, source_fps);
+        }
         let passes: Vec<FramePass> = (0..frames)
             .into_par_iter()
             .map_init(Vec::new, |scratch, t| inputs.pass(t, scratch))
             .collect();
 
-        let mut warnings = Vec::new();
-        let empty = segmentation.empty_parts();
-        if !empty.is_empty() {
-            warnings.push(Warning::EmptyParts(empty));
-        }
-        if segmentation.unassigned_faces() > 0 {
-            warnings.push(Warning::UnassignedFaces(segmentation.unassigned_faces()));
-        }
+        let mut warnings = segmentation_warnings(segmentation);
         let foot_steps = foot_steps(&motion, p.foot_contact_height_m);
         if foot_steps.is_none() {
             warnings.push(Warning::NoFootPoints);
@@ -230,23 +252,48 @@ impl Evaluator {
             zmin_m: passes.iter().map(|f| f.zmin_m).collect(),
             contact_vertices: passes.iter().map(|f| f.contact_vertices).collect(),
             foot_steps: foot_steps.unwrap_or_default(),
+            support_planes: Vec::new(),
         }
     }
 
     fn stats(&self, series: &FrameSeries, fps: f64) -> SequenceStats {
-        let p = &self.protocol;
         let frames = series.zmin_m.len();
         let residuals: Vec<f64> = (1..frames - 1)
             .map(|t| series.cop_m[t].distance(series.zmp_m[t]))
             .collect();
+        self.stats_with_residuals(series, fps, &residuals)
+    }
+
+    /// The statistics of `series`, with the centre frames' |CoP - ZMP|
+    /// `residuals` (m) given.
+    fn stats_with_residuals(
+        &self,
+        series: &FrameSeries,
+        fps: f64,
+        residuals: &[f64],
+    ) -> SequenceStats {
+        let p = &self.protocol;
         let steps: Vec<FootStep> = series.foot_steps.iter().flatten().copied().collect();
         SequenceStats {
             ground: GroundStats::from_zmin(&series.zmin_m, p.ground_band_m),
             skate: (!series.foot_steps.is_empty()).then(|| SkateStats::from_steps(&steps, fps)),
             stability: StabilityStats::from_distances(&series.hull_distance),
-            dynamics: DynamicsStats::from_residuals(&residuals, p.gmof_rho),
+            dynamics: DynamicsStats::from_residuals(residuals, p.gmof_rho),
         }
     }
+}
+
+/// The warnings a segmentation gives: empty parts, unassigned faces.
+fn segmentation_warnings(segmentation: &crate::Segmentation) -> Vec<Warning> {
+    let mut warnings = Vec::new();
+    let empty = segmentation.empty_parts();
+    if !empty.is_empty() {
+        warnings.push(Warning::EmptyParts(empty));
+    }
+    if segmentation.unassigned_faces() > 0 {
+        warnings.push(Warning::UnassignedFaces(segmentation.unassigned_faces()));
+    }
+    warnings
 }
 
 /// Mean xy of a frame's vertices, at z = 0: the origin the per-frame sums are
