@@ -201,12 +201,20 @@ fn the_walking_man_keeps_a_foot_on_the_ground() {
         .map(|v| (at(m.frame(10), v) - at(m.frame(0), v)).length())
         .fold(0.0, f64::max);
     assert!(moved > 0.1, "largest displacement {moved}");
-    // RiggedFigure's animation holds one pose (its two keyframes are equal):
-    // the figure stands with its soles at z = 0 in every frame.
+    // RiggedFigure's animation is one interpolation between two keyframes in
+    // which only the arms and the neck differ: the legs and root hold still,
+    // and the figure stands with its soles at z = 0 in every frame while its
+    // arms swing (the hands move by about a third of a metre).
     let figure = load(&sample("RiggedFigure"), &at_fps(20.0));
     for (t, z) in lowest_per_frame(&figure).iter().enumerate() {
         assert_close(&format!("RiggedFigure lowest z, frame {t}"), *z, 0.0, 1e-4);
     }
+    let m = &figure.motion;
+    let last = m.frame_count() - 1;
+    let swing = (0..m.vertex_count())
+        .map(|v| (at(m.frame(last), v) - at(m.frame(0), v)).length())
+        .fold(0.0, f64::max);
+    assert!((0.2..0.5).contains(&swing), "arm swing {swing}");
 }
 
 #[test]
