@@ -11,8 +11,9 @@
 //!
 //! On uneven ground (any ground but the plane z = 0, METRICS.md 8) step 3
 //! also takes every vertex's height above the ground and fits the frame's
-//! support plane, and ZMP, CoP and hull live in that plane ([`uneven`]); the
-//! plane z = 0 keeps the code path above unchanged.
+//! support plane, and ZMP, CoP and hull live in that plane
+//! (`evaluate/uneven.rs`); the plane z = 0 keeps the code path above
+//! unchanged.
 
 mod frame;
 mod uneven;

@@ -6,7 +6,7 @@
 //! float, contact and skate use that height in place of z. ZMP, CoP and base
 //! of support are computed in each frame's [`SupportPlane`], the
 //! least-squares plane through the ground points under the frame's contact
-//! vertices (see [`crate::evaluate`]).
+//! vertices (see [`crate::evaluate`](mod@crate::evaluate)).
 //!
 //! The rules for scenes (where METRICS.md 8 leaves the details open) are on
 //! [`SceneGround::height`].
