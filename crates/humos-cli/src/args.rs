@@ -26,22 +26,59 @@ pub enum Command {
     /// Score motion files: penetrate, float, skate, dynamic stability, BoS
     /// distance and L_dyn per file, plus a pooled aggregate.
     Eval(EvalArgs),
+    /// Print two `humos eval --format json` outputs side by side with the
+    /// differences B - A ("did my change help?").
+    Compare(CompareArgs),
     /// Write the open default body at a shape as a one-frame npz vertex file
     /// (for inspection; `humos eval` reads it back).
     Body(BodyArgs),
 }
 
-/// `humos eval FILE...`.
+/// `humos eval PATH...`.
 #[derive(Debug, Args)]
 pub struct EvalArgs {
-    /// Motion files to score (npz, BVH, glTF .gltf/.glb); scored in parallel,
-    /// reported in the order given.
-    #[arg(value_name = "FILE", required = true)]
+    /// Motion files and folders to score (npz, BVH, glTF .gltf/.glb).
+    /// Folders are walked recursively (hidden files included, symlinks
+    /// followed) and their files with a supported extension (or matching
+    /// --glob) taken in sorted order. Files are scored in parallel and
+    /// reported in that order. No PATH: the bundled example motions.
+    #[arg(value_name = "PATH")]
     pub files: Vec<PathBuf>,
 
-    /// Output on stdout: a table for people, or one JSON document.
+    /// Only take files in folders whose path relative to the folder matches
+    /// PATTERN (globset syntax, e.g. `**/*_poses.npz`); repeatable
+    /// [default: every supported extension]. Files named on the command
+    /// line are always taken.
+    #[arg(long, value_name = "PATTERN")]
+    pub glob: Vec<String>,
+
+    /// Output format: a table for people, one JSON document, or CSV (one
+    /// row per sequence).
     #[arg(long, value_enum, default_value_t = OutputFormat::Table)]
     pub format: OutputFormat,
+
+    /// Write the output to FILE instead of stdout (atomically: a temporary
+    /// file renamed into place). An existing FILE is replaced; an input
+    /// file is refused.
+    #[arg(long, short, value_name = "FILE")]
+    pub output: Option<PathBuf>,
+
+    /// Table: show one row per sequence even for large batches [default:
+    /// per-sequence rows up to 50 sequences, then only the aggregates].
+    #[arg(long)]
+    pub per_sequence: bool,
+
+    /// No progress bar (it is shown only when stderr is a terminal).
+    #[arg(long, short)]
+    pub quiet: bool,
+
+    /// Stop scheduling new files after the first failure (exit 1).
+    #[arg(long, conflicts_with = "keep_going")]
+    pub fail_fast: bool,
+
+    /// Score every file whatever fails (the default; accepted for scripts).
+    #[arg(long)]
+    pub keep_going: bool,
 
     /// Frame rate of files that do not record one (frames per second).
     /// Files with an `fps` field keep their own.
@@ -266,6 +303,31 @@ pub enum OutputFormat {
     /// An aligned table, one row per file and an aggregate row.
     Table,
     /// One JSON document (schema in the README).
+    Json,
+    /// CSV, one row per scored sequence (columns in the README).
+    Csv,
+}
+
+/// `humos compare A.json B.json`.
+#[derive(Debug, Args)]
+pub struct CompareArgs {
+    /// The baseline: a `humos eval --format json` output.
+    #[arg(value_name = "A.json")]
+    pub a: PathBuf,
+    /// The candidate, compared against A (differences are B - A).
+    #[arg(value_name = "B.json")]
+    pub b: PathBuf,
+    /// Output: a table for people, or one JSON document.
+    #[arg(long, value_enum, default_value_t = CompareFormat::Table)]
+    pub format: CompareFormat,
+}
+
+/// What `humos compare --format` accepts.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum CompareFormat {
+    /// Aligned tables.
+    Table,
+    /// One JSON document.
     Json,
 }
 

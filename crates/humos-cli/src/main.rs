@@ -8,8 +8,11 @@
 
 mod args;
 mod body;
+mod bundled;
+mod compare;
 mod eval;
 mod ground;
+mod inputs;
 mod messages;
 mod output;
 mod protocol;
@@ -56,6 +59,7 @@ fn main() -> ExitCode {
     };
     let outcome = match &cli.command {
         Command::Eval(args) => eval::run(args),
+        Command::Compare(args) => compare::run(args),
         Command::Body(args) => body::run(args),
     };
     match outcome {

@@ -17,6 +17,25 @@ pub struct Report {
     pub aggregate: Option<DatasetAggregate>,
     /// The ground every file was scored on.
     pub ground: GroundRecord,
+    /// One entry per PATH of the command line, each pooled over its own
+    /// scored files.
+    pub groups: Vec<GroupReport>,
+    /// `--input-fps`: the rate assumed for files that record none.
+    pub input_fps: Option<f64>,
+    /// Files in folders that were not taken (unsupported extension, or not
+    /// matching `--glob`).
+    pub skipped: usize,
+    /// Inputs never attempted because `--fail-fast` stopped the batch.
+    pub not_attempted: usize,
+}
+
+/// One PATH of the command line and its pooled metrics.
+#[derive(Debug, Clone)]
+pub struct GroupReport {
+    /// The PATH as the user wrote it.
+    pub path: String,
+    /// Pooled over the scored files found under it; `None` when none was.
+    pub aggregate: Option<DatasetAggregate>,
 }
 
 /// The ground of a batch, as the outputs record it.
@@ -48,8 +67,10 @@ impl GroundRecord {
 /// One input file and what became of it.
 #[derive(Debug)]
 pub struct FileReport {
-    /// The file as the user named it.
+    /// The file as the user named it (or as found in a folder).
     pub file: String,
+    /// Index of the PATH it came from in [`Report::groups`].
+    pub group: usize,
     /// Its numbers, or why there are none.
     pub outcome: Result<Scored, Failure>,
 }
@@ -124,20 +145,45 @@ impl Failure {
 }
 
 impl Report {
-    /// Gathers the files' outcomes and pools the scored ones.
-    pub fn new(protocol: Protocol, files: Vec<FileReport>) -> Self {
+    /// Gathers the files' outcomes and pools the scored ones, overall and
+    /// per group (`group_paths`: one label per PATH; every file's `group`
+    /// indexes it).
+    pub fn new(protocol: Protocol, files: Vec<FileReport>, group_paths: Vec<String>) -> Self {
         let mut aggregate: Option<DatasetAggregate> = None;
-        for scored in files.iter().filter_map(|f| f.outcome.as_ref().ok()) {
+        let mut groups: Vec<GroupReport> = group_paths
+            .into_iter()
+            .map(|path| GroupReport {
+                path,
+                aggregate: None,
+            })
+            .collect();
+        for file in &files {
+            let Ok(scored) = &file.outcome else { continue };
             aggregate
                 .get_or_insert_with(DatasetAggregate::default)
                 .add_stats(&scored.stats, scored.frames);
+            if let Some(group) = groups.get_mut(file.group) {
+                group
+                    .aggregate
+                    .get_or_insert_with(DatasetAggregate::default)
+                    .add_stats(&scored.stats, scored.frames);
+            }
         }
         Self {
             protocol,
             files,
             aggregate,
             ground: GroundRecord::Plane { height_m: 0.0 },
+            groups,
+            input_fps: None,
+            skipped: 0,
+            not_attempted: 0,
         }
+    }
+
+    /// The label of the group a file came from (empty if out of range).
+    pub fn group_path(&self, file: &FileReport) -> &str {
+        self.groups.get(file.group).map_or("", |g| g.path.as_str())
     }
 
     /// The report with the batch's ground recorded.
@@ -151,6 +197,16 @@ impl Report {
         self.files
             .iter()
             .filter_map(|f| f.outcome.as_ref().ok().map(|s| (f.file.as_str(), s)))
+    }
+
+    /// The scored files with their group's label, in input order.
+    pub fn scored_in_groups(&self) -> impl Iterator<Item = (&str, &str, &Scored)> {
+        self.files.iter().filter_map(|f| {
+            f.outcome
+                .as_ref()
+                .ok()
+                .map(|s| (f.file.as_str(), self.group_path(f), s))
+        })
     }
 
     /// The failed files, in input order.

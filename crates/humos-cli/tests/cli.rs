@@ -419,12 +419,14 @@ fn bad_files_are_reported_and_the_good_one_is_still_scored() {
     assert!(causes[2].contains("cannot read"), "{}", causes[2]);
     assert!(causes[3].contains("unknown file type") && causes[3].contains("xyz"));
 
-    // One stderr line per bad file, `humos: <file>: <error>`, nothing else.
+    // One stderr line per bad file, `humos: <file>: <error>`, then the
+    // summary line, nothing else.
     let lines: Vec<&str> = run.stderr.lines().collect();
-    assert_eq!(lines.len(), 4, "stderr: {}", run.stderr);
+    assert_eq!(lines.len(), 5, "stderr: {}", run.stderr);
     for ((line, file), cause) in lines.iter().zip(&bad).zip(&causes) {
         assert_eq!(*line, format!("humos: {file}: {cause}"));
     }
+    assert_eq!(lines[4], "humos: scored 1 of 5 files, 4 failed");
 
     // The table shows the good file too, and still exits 1.
     let mut args = vec!["eval".to_string()];
@@ -437,7 +439,7 @@ fn bad_files_are_reported_and_the_good_one_is_still_scored() {
         run.stdout
     );
     assert!(run.stdout.contains("25.13"), "{}", run.stdout);
-    assert_eq!(run.stderr.lines().count(), 4, "stderr: {}", run.stderr);
+    assert_eq!(run.stderr.lines().count(), 5, "stderr: {}", run.stderr);
 }
 
 #[test]
@@ -541,12 +543,7 @@ fn help_and_version_exit_0() {
     );
 }
 
-#[test]
-fn no_files_is_a_usage_error() {
-    let run = humos(["eval"]);
-    assert_eq!(run.code, Some(2));
-    assert!(run.stderr.contains("FILE"), "{}", run.stderr);
-}
+// `humos eval` without a PATH scores the bundled motions: tests/batch.rs.
 
 // ---- SMPL-family motions ----------------------------------------------------
 

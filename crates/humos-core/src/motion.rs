@@ -492,16 +492,29 @@ impl Motion {
     /// # Errors
     /// Non-finite output positions.
     pub fn map_positions(&self, f: impl Fn([f32; 3]) -> [f32; 3]) -> Result<Self, MotionError> {
-        let map = |flat: &[f32]| -> Vec<f32> {
+        self.map_frame_positions(|_, p| f(p))
+    }
+
+    /// Applies `f(frame, position)` to every vertex and joint position
+    /// (metres), e.g. a translation that grows over time.
+    ///
+    /// # Errors
+    /// Non-finite output positions.
+    pub fn map_frame_positions(
+        &self,
+        f: impl Fn(usize, [f32; 3]) -> [f32; 3],
+    ) -> Result<Self, MotionError> {
+        let map = |flat: &[f32], per_frame: usize| -> Vec<f32> {
             flat.chunks_exact(3)
-                .flat_map(|p| f([p[0], p[1], p[2]]))
+                .enumerate()
+                .flat_map(|(i, p)| f(i / per_frame.max(1), [p[0], p[1], p[2]]))
                 .collect()
         };
-        let positions = map(self.positions());
+        let positions = map(self.positions(), self.vertex_count);
         check_finite("vertices", &positions, self.vertex_count)?;
         let joints = match &self.joints {
             Some(j) => Some(Joints::new(
-                map(j.positions()),
+                map(j.positions(), j.count()),
                 j.frames(),
                 j.names.clone(),
             )?),

@@ -53,7 +53,29 @@ pub const GROUND_PERCENTILE: f64 = 10.0;
 /// whose skeleton shares no joint name with the default body's CMU rig; the
 /// error names the file.
 pub fn load(path: &Path, options: &LoadOptions) -> Result<LoadedMotion, LoadError> {
-    let clip = crate::bvh::load_skeletal(path, options)?;
+    let text = std::fs::read_to_string(path).map_err(|e| LoadError::new(path, e.into()))?;
+    load_str(&text, path, options)
+}
+
+/// Loads BVH text held in memory (e.g. a clip embedded in a binary) as a
+/// motion of the default body, exactly as [`load`] loads a file; `name`
+/// is only used in error messages.
+///
+/// # Errors
+/// As [`load`], with errors naming `name`.
+pub fn load_str(text: &str, name: &Path, options: &LoadOptions) -> Result<LoadedMotion, LoadError> {
+    let path = name;
+    let clip = crate::bvh::parse(text).map_err(|e| {
+        LoadError::new(
+            path,
+            LoadErrorKind::Malformed {
+                format: "BVH",
+                detail: e.to_string(),
+            },
+        )
+    })?;
+    let clip = crate::bvh::SkeletalClip::new(clip, &crate::bvh::BvhOptions::from(options))
+        .map_err(|k| LoadError::new(path, k))?;
     let at = |kind: LoadErrorKind| LoadError::new(path, kind);
     let shape = options.body_shape;
     if let Some((name, value)) = shape.out_of_range() {

@@ -22,12 +22,38 @@ pub fn write(report: &Report, out: &mut dyn Write) -> io::Result<()> {
 struct Document<'a> {
     humos_version: &'static str,
     protocol: ProtocolJson,
+    /// `--input-fps`: the rate assumed for files that record none (each
+    /// sequence's own rate is its `source_fps`).
+    input_fps: Option<f64>,
     /// What the body stood on (METRICS.md 8).
     ground: GroundJson,
     sequences: Vec<SequenceJson<'a>>,
     /// `null` when no file was scored.
     aggregate: Option<AggregateJson>,
+    /// One per PATH, pooled over its files.
+    groups: Vec<GroupJson<'a>>,
     errors: Vec<ErrorJson<'a>>,
+    /// Files in folders that were not taken.
+    skipped_files: usize,
+    /// Inputs `--fail-fast` left unattempted.
+    not_attempted: usize,
+}
+
+/// One PATH of the command line.
+#[derive(Debug, Serialize)]
+struct GroupJson<'a> {
+    path: &'a str,
+    aggregate: Option<AggregateJson>,
+}
+
+impl AggregateJson {
+    fn new(a: &humos_core::DatasetAggregate) -> Self {
+        Self {
+            sequences: a.sequences,
+            frames: a.frames,
+            metrics: MetricsJson::new(&a.metrics()),
+        }
+    }
 }
 
 impl<'a> Document<'a> {
@@ -35,16 +61,23 @@ impl<'a> Document<'a> {
         Self {
             humos_version: env!("CARGO_PKG_VERSION"),
             protocol: ProtocolJson::new(&report.protocol),
+            input_fps: report.input_fps,
             ground: GroundJson::new(&report.ground),
             sequences: report
-                .scored()
-                .map(|(file, scored)| SequenceJson::new(file, scored))
+                .scored_in_groups()
+                .map(|(file, group, scored)| SequenceJson::new(file, group, scored))
                 .collect(),
-            aggregate: report.aggregate.as_ref().map(|a| AggregateJson {
-                sequences: a.sequences,
-                frames: a.frames,
-                metrics: MetricsJson::new(&a.metrics()),
-            }),
+            aggregate: report.aggregate.as_ref().map(AggregateJson::new),
+            groups: report
+                .groups
+                .iter()
+                .map(|g| GroupJson {
+                    path: &g.path,
+                    aggregate: g.aggregate.as_ref().map(AggregateJson::new),
+                })
+                .collect(),
+            skipped_files: report.skipped,
+            not_attempted: report.not_attempted,
             errors: report
                 .failed()
                 .map(|(file, failure)| ErrorJson {
@@ -167,6 +200,8 @@ impl ProtocolJson {
 #[derive(Debug, Serialize)]
 struct SequenceJson<'a> {
     file: &'a str,
+    /// The PATH it came from.
+    group: &'a str,
     frames: usize,
     fps: Option<f64>,
     source_fps: Option<f64>,
@@ -176,9 +211,10 @@ struct SequenceJson<'a> {
 }
 
 impl<'a> SequenceJson<'a> {
-    fn new(file: &'a str, scored: &'a Scored) -> Self {
+    fn new(file: &'a str, group: &'a str, scored: &'a Scored) -> Self {
         Self {
             file,
+            group,
             frames: scored.frames,
             fps: finite(scored.fps),
             source_fps: finite(scored.source_fps),

@@ -7,7 +7,7 @@ use comfy_table::presets::UTF8_FULL_CONDENSED;
 use comfy_table::{CellAlignment, Table};
 use humos_core::TableMetrics;
 
-use super::finite;
+use super::{TableOptions, finite};
 use crate::report::{GroundRecord, Report};
 
 /// The column headers, units included.
@@ -24,29 +24,52 @@ const HEADER: [&str; 10] = [
     "fps",
 ];
 
+/// Batches with more sequences than this show only the aggregate rows
+/// unless `--per-sequence`.
+pub const MAX_SEQUENCE_ROWS: usize = 50;
+
 /// Shown for an undefined value.
 const UNDEFINED: &str = "–";
 
 /// Writes a protocol line and the table; nothing when no file was scored
-/// (the errors are on stderr).
-pub fn write(report: &Report, out: &mut dyn Write) -> io::Result<()> {
+/// (the errors are on stderr). Rows: each sequence (up to
+/// [`MAX_SEQUENCE_ROWS`] unless `per_sequence`), then one pooled row per
+/// PATH when several were given (methods side by side), then the overall
+/// aggregate.
+pub fn write(report: &Report, options: TableOptions, out: &mut dyn Write) -> io::Result<()> {
     let Some(aggregate) = &report.aggregate else {
         return Ok(());
     };
     let mut table = Table::new();
     table.load_preset(UTF8_FULL_CONDENSED).set_header(HEADER);
-    for (file, scored) in report.scored() {
-        table.add_row(row(
-            file.to_string(),
-            &scored.metrics,
-            scored.frames as u64,
-            Some(scored.fps),
-        ));
+    let sequences = report.scored().count();
+    let show_sequences = options.per_sequence || sequences <= MAX_SEQUENCE_ROWS;
+    if show_sequences {
+        for (file, scored) in report.scored() {
+            table.add_row(row(
+                file.to_string(),
+                &scored.metrics,
+                scored.frames as u64,
+                Some(scored.fps),
+            ));
+        }
     }
     // The pooled rate is shown only when every file was evaluated at it.
     let mut rates = report.scored().map(|(_, s)| s.fps);
     let first = rates.next();
     let common_fps = first.filter(|&f| rates.all(|r| r == f));
+    if report.groups.len() > 1 {
+        for group in &report.groups {
+            if let Some(g) = &group.aggregate {
+                table.add_row(row(
+                    format!("{} ({} files, pooled)", group.path, g.sequences),
+                    &g.metrics(),
+                    g.frames,
+                    common_fps,
+                ));
+            }
+        }
+    }
     table.add_row(row(
         format!("aggregate ({} files, pooled)", aggregate.sequences),
         &aggregate.metrics(),
@@ -75,7 +98,14 @@ pub fn write(report: &Report, out: &mut dyn Write) -> io::Result<()> {
         "protocol {}, evaluated at {rate}{ground}",
         report.protocol.name
     )?;
-    writeln!(out, "{table}")
+    writeln!(out, "{table}")?;
+    if !show_sequences {
+        writeln!(
+            out,
+            "({sequences} per-sequence rows not shown; --per-sequence shows them, --format csv lists them)"
+        )?;
+    }
+    Ok(())
 }
 
 /// One table row.
