@@ -63,6 +63,14 @@ pub struct EvalArgs {
     #[arg(long, short, value_name = "FILE")]
     pub output: Option<PathBuf>,
 
+    /// Also write a self-contained HTML report, DIR/index.html: the table
+    /// (sortable), and per sequence plots of z_min, the ZMP's distance to
+    /// the base of support, skate per foot point and a top-down map. DIR
+    /// must be new, empty, or hold a previous report (a `.humos-report`
+    /// file) [default without PATH: humos-report].
+    #[arg(long, value_name = "DIR")]
+    pub report: Option<PathBuf>,
+
     /// Table: show one row per sequence even for large batches [default:
     /// per-sequence rows up to 50 sequences, then only the aggregates].
     #[arg(long)]

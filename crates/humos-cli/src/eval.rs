@@ -30,6 +30,8 @@ pub struct BatchSettings {
     pub fail_fast: bool,
     /// Draw a progress bar on stderr.
     pub progress: bool,
+    /// Keep each sequence's reduced plot series (`--report`).
+    pub keep_series: bool,
 }
 
 /// Runs `humos eval`.
@@ -82,9 +84,14 @@ pub fn run(args: &EvalArgs) -> anyhow::Result<ExitStatus> {
             messages::warning(path, &"no motion files found here");
         }
     }
+    // The report folder is checked before scoring, so that a refused
+    // folder does not cost a whole batch.
+    let report_dir = report_dir(args)?;
     let settings = BatchSettings {
         fail_fast: args.fail_fast,
         progress: !args.quiet && io::stderr().is_terminal(),
+        // The HTML report needs each sequence's (reduced) series.
+        keep_series: report_dir.is_some(),
     };
     let report = score_batch(&inputs, &options, &evaluator, settings).with_ground(ground.record);
     let report = Report {
@@ -124,14 +131,45 @@ pub fn run(args: &EvalArgs) -> anyhow::Result<ExitStatus> {
             stdout.flush()?;
         }
     }
-    // Hook for the HTML report (`--report DIR`, default `humos-report/`
-    // when no PATH is given): hand it `&report`, with a `keep_series`
-    // setting in `BatchSettings` that makes `Scored` keep what it plots.
+    if let Some(dir) = &report_dir {
+        let data = crate::html::ReportData {
+            report: &report,
+            input_fps: args.input_fps,
+        };
+        let index = crate::html::write_report(dir, &data)?;
+        messages::error(&format_args!("report written to {}", index.display()));
+    }
     Ok(if report.failed().next().is_some() {
         ExitStatus::SomeFilesFailed
     } else {
         ExitStatus::Success
     })
+}
+
+/// The folder of the HTML report: `--report DIR` (refused if it holds
+/// other files), or for the bundled run (no PATH) `humos-report`, skipped
+/// with a warning if that folder holds other files.
+fn report_dir(args: &EvalArgs) -> anyhow::Result<Option<PathBuf>> {
+    match &args.report {
+        Some(dir) => {
+            crate::html::prepare_dir(dir)?;
+            Ok(Some(dir.clone()))
+        }
+        None if args.files.is_empty() => {
+            let dir = PathBuf::from(crate::html::DEFAULT_DIR);
+            match crate::html::prepare_dir(&dir) {
+                Ok(()) => Ok(Some(dir)),
+                Err(err) => {
+                    messages::warning(
+                        crate::html::DEFAULT_DIR,
+                        &format_args!("{err:#}; no report written (give --report DIR)"),
+                    );
+                    Ok(None)
+                }
+            }
+        }
+        None => Ok(None),
+    }
 }
 
 /// Loads and scores every input in parallel; the report lists them in
@@ -168,7 +206,8 @@ pub fn score_batch(
             if settings.fail_fast && stop.load(Ordering::Relaxed) {
                 return None;
             }
-            let outcome = score_input(input, options, evaluator).map_err(|error| Failure { error });
+            let outcome = score_input(input, options, evaluator, settings.keep_series)
+                .map_err(|error| Failure { error });
             if outcome.is_err() {
                 stop.store(true, Ordering::Relaxed);
             }
@@ -260,13 +299,14 @@ fn score_input(
     input: &Input,
     options: &LoadOptions,
     evaluator: &Evaluator,
+    keep_series: bool,
 ) -> anyhow::Result<Scored> {
     match &input.source {
-        Source::File(path) => score_guarded(path, options, evaluator),
+        Source::File(path) => score_guarded(path, options, evaluator, keep_series),
         Source::Bundled(index) => {
             let loaded = crate::bundled::load(*index, options)?;
             let result = evaluator.evaluate(&loaded.motion)?;
-            Ok(Scored::new(result, loaded))
+            Ok(Scored::new(result, loaded, keep_series))
         }
         Source::Invalid(message) => Err(anyhow!("{message}")),
     }
@@ -279,8 +319,12 @@ fn score_guarded(
     path: &Path,
     options: &LoadOptions,
     evaluator: &Evaluator,
+    keep_series: bool,
 ) -> anyhow::Result<Scored> {
-    catch_unwind(AssertUnwindSafe(|| score(path, options, evaluator))).unwrap_or_else(|payload| {
+    catch_unwind(AssertUnwindSafe(|| {
+        score(path, options, evaluator, keep_series)
+    }))
+    .unwrap_or_else(|payload| {
         let what = payload
             .downcast_ref::<&str>()
             .map(|s| (*s).to_string())
@@ -294,10 +338,15 @@ fn score_guarded(
 
 /// Loads and scores one file. The error does not name the file yet
 /// ([`score_input`] adds it).
-fn score(path: &Path, options: &LoadOptions, evaluator: &Evaluator) -> anyhow::Result<Scored> {
+fn score(
+    path: &Path,
+    options: &LoadOptions,
+    evaluator: &Evaluator,
+    keep_series: bool,
+) -> anyhow::Result<Scored> {
     // `LoadError` displays as `<file>: <kind>`; keep only the kind, since
     // the file is added once, as context, for every error alike.
     let loaded = load_motion(path, options).map_err(|e| anyhow!("{}", e.kind))?;
     let result = evaluator.evaluate(&loaded.motion)?;
-    Ok(Scored::new(result, loaded))
+    Ok(Scored::new(result, loaded, keep_series))
 }

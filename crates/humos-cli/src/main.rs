@@ -12,6 +12,7 @@ mod bundled;
 mod compare;
 mod eval;
 mod ground;
+mod html;
 mod inputs;
 mod messages;
 mod output;

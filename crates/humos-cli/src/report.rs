@@ -5,6 +5,8 @@
 use humos_core::result::SequenceStats;
 use humos_core::{DatasetAggregate, Protocol, SequenceResult, TableMetrics};
 
+use crate::html::PlotSeries;
+
 /// The outcome of one batch.
 #[derive(Debug)]
 pub struct Report {
@@ -75,8 +77,9 @@ pub struct FileReport {
     pub outcome: Result<Scored, Failure>,
 }
 
-/// The numbers of one scored file (the per-frame series are dropped early,
-/// so a long batch holds only these).
+/// The numbers of one scored file. The per-frame series are dropped early
+/// (so a long batch holds only these) unless a report writer asked for
+/// them.
 #[derive(Debug, Clone)]
 pub struct Scored {
     /// Evaluated frames T.
@@ -93,13 +96,18 @@ pub struct Scored {
     pub warnings: Vec<String>,
     /// What the loader did (e.g. a y-up source rotated to z up).
     pub notes: Vec<String>,
+    /// What the HTML report plots of the per-frame series, kept only when
+    /// asked for (`keep_series`): a compact reduction, about 30 KB however
+    /// long the sequence ([`PlotSeries`]).
+    pub plot: Option<PlotSeries>,
 }
 
 impl Scored {
     /// Keeps what the outputs need from an evaluation of `loaded`: the
     /// file's own rate (the loader may already have kept only the evaluated
     /// frames), the loader's and the evaluation's warnings, the loader's notes.
-    pub fn new(result: SequenceResult, loaded: humos_io::LoadedMotion) -> Self {
+    pub fn new(result: SequenceResult, loaded: humos_io::LoadedMotion, keep_series: bool) -> Self {
+        let plot = keep_series.then(|| PlotSeries::from_result(&result));
         let warnings = loaded
             .warnings
             .into_iter()
@@ -113,6 +121,7 @@ impl Scored {
             stats: result.stats,
             warnings,
             notes: loaded.notes,
+            plot,
         }
     }
 }
