@@ -139,13 +139,10 @@ fn read_obj(path: &Path) -> Result<Vec<[DVec3; 3]>, LoadErrorKind> {
 /// Every triangle of a glTF file's scene, under its node's world transform
 /// (positions as the file's frame has them, y up).
 fn read_gltf(path: &Path, notes: &mut Vec<String>) -> Result<Vec<[DVec3; 3]>, LoadErrorKind> {
-    let bytes = std::fs::read(path)?;
-    let gltf = gltf::Gltf::from_slice(&bytes).map_err(|e| LoadErrorKind::Malformed {
-        format: "glTF",
-        detail: e.to_string(),
-    })?;
-    let buffers = resolve_buffers(path, &gltf)?;
-    let document = &gltf.document;
+    // The same document and buffer reading as glTF motions (embedded,
+    // external and GLB buffers, with the same errors).
+    let crate::gltf_motion::GltfFile { document, buffers } = crate::gltf_motion::open_kind(path)?;
+    let document = &document;
     let roots: Vec<gltf::Node<'_>> = match document
         .default_scene()
         .or_else(|| document.scenes().next())
@@ -241,74 +238,6 @@ fn read_gltf(path: &Path, notes: &mut Vec<String>) -> Result<Vec<[DVec3; 3]>, Lo
         ));
     }
     Ok(triangles)
-}
-
-/// The document's buffers: a GLB's BIN chunk, base64 data URIs, or files
-/// beside the document.
-fn resolve_buffers(path: &Path, gltf: &gltf::Gltf) -> Result<Vec<Vec<u8>>, LoadErrorKind> {
-    let base = path.parent().unwrap_or(Path::new("."));
-    let mut buffers = Vec::new();
-    for buffer in gltf.document.buffers() {
-        let field = format!("buffers[{}]", buffer.index());
-        let bad = |problem: String| LoadErrorKind::BadField {
-            field: field.clone(),
-            problem,
-        };
-        let data = match buffer.source() {
-            gltf::buffer::Source::Bin => gltf
-                .blob
-                .clone()
-                .ok_or_else(|| bad("refers to the GLB BIN chunk, which is missing".into()))?,
-            gltf::buffer::Source::Uri(uri) => match uri.strip_prefix("data:") {
-                Some(rest) => {
-                    let (_, payload) = rest
-                        .split_once(";base64,")
-                        .ok_or_else(|| bad("data URI is not base64".into()))?;
-                    decode_base64(payload)
-                        .ok_or_else(|| bad("data URI holds invalid base64".into()))?
-                }
-                None => {
-                    let file = base.join(uri.replace("%20", " "));
-                    std::fs::read(&file)
-                        .map_err(|e| bad(format!("cannot read {}: {e}", file.display())))?
-                }
-            },
-        };
-        if data.len() < buffer.length() {
-            return Err(bad(format!(
-                "holds {} bytes, the document declares {}",
-                data.len(),
-                buffer.length()
-            )));
-        }
-        buffers.push(data);
-    }
-    Ok(buffers)
-}
-
-/// Standard or URL-safe base64, padding optional.
-fn decode_base64(text: &str) -> Option<Vec<u8>> {
-    let mut out = Vec::with_capacity(text.len() * 3 / 4);
-    let (mut acc, mut bits) = (0u32, 0u32);
-    for c in text.bytes() {
-        let v = match c {
-            b'A'..=b'Z' => c - b'A',
-            b'a'..=b'z' => c - b'a' + 26,
-            b'0'..=b'9' => c - b'0' + 52,
-            b'+' | b'-' => 62,
-            b'/' | b'_' => 63,
-            b'=' | b' ' | b'\n' | b'\r' | b'\t' => continue,
-            _ => return None,
-        };
-        acc = (acc << 6) | u32::from(v);
-        bits += 6;
-        if bits >= 8 {
-            bits -= 8;
-            out.push((acc >> bits) as u8);
-            acc &= (1 << bits) - 1;
-        }
-    }
-    Some(out)
 }
 
 #[cfg(test)]

@@ -109,7 +109,8 @@ pub fn open(path: &Path) -> Result<GltfFile, LoadError> {
     open_kind(path).map_err(|kind| LoadError::new(path, kind))
 }
 
-fn open_kind(path: &Path) -> Result<GltfFile, LoadErrorKind> {
+/// [`open`] without the file name in the error (for callers that add it).
+pub(crate) fn open_kind(path: &Path) -> Result<GltfFile, LoadErrorKind> {
     let bytes = std::fs::read(path)?;
     let gltf = gltf::Gltf::from_slice(&bytes).map_err(|e| match e {
         gltf::Error::Binary(e) => malformed(format!("GLB container: {e} (truncated file?)")),
