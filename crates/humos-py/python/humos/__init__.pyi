@@ -1,0 +1,15 @@
+from humos._humos import (
+    METRIC_KEYS as METRIC_KEYS,
+    OVERRIDES as OVERRIDES,
+    InputError as InputError,
+    LoadError as LoadError,
+    Motion as Motion,
+    Protocol as Protocol,
+    ProtocolError as ProtocolError,
+    Result as Result,
+    __version__ as __version__,
+    aggregate as aggregate,
+    evaluate as evaluate,
+    evaluate_batch as evaluate_batch,
+    load as load,
+)
