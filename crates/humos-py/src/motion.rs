@@ -2,7 +2,9 @@
 //! way arrays from Python become a core [`Motion`].
 //!
 //! What is copied: positions are copied exactly once, into the `Motion`'s own
-//! buffer (core owns its `(T, V, 3)` f32 positions with one padding float).
+//! buffer (core owns its `(T, V, 3)` f32 positions with one padding float,
+//! for which the buffer is allocated with room, so no reallocation copies it
+//! again).
 //! A C-contiguous float32 array is read as a slice (a `memcpy`); any other
 //! layout (F order, strided views) or float64 is converted element by element
 //! in that same single pass. No intermediate array is made, except for
@@ -44,6 +46,12 @@ fn as_ndarray<'py>(obj: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
     }
 }
 
+/// An empty buffer for `len` floats and the one padding float core's
+/// `Motion` appends, so that appending it does not reallocate (a second copy).
+fn with_room(len: usize) -> Vec<f32> {
+    Vec::with_capacity(len + 1)
+}
+
 /// A float32 or float64 array of `ndim` dimensions, copied once into f32.
 pub fn floats(
     obj: &Bound<'_, PyAny>,
@@ -56,10 +64,11 @@ pub fn floats(
         let shape = a.shape().to_vec();
         // `as_slice` also accepts F-contiguous arrays (in memory order), so
         // only a C-contiguous array is read as a slice.
-        let values = match a.as_slice() {
-            Ok(s) if a.is_c_contiguous() => s.to_vec(),
-            _ => a.as_array().iter().copied().collect(),
-        };
+        let mut values = with_room(a.len());
+        match a.as_slice() {
+            Ok(s) if a.is_c_contiguous() => values.extend_from_slice(s),
+            _ => values.extend(a.as_array().iter().copied()),
+        }
         (values, shape)
     } else {
         let arr = if arr.extract::<PyReadonlyArrayDyn<'_, f64>>().is_ok() {
@@ -76,7 +85,8 @@ pub fn floats(
         };
         let a = arr.extract::<PyReadonlyArrayDyn<'_, f64>>()?;
         let shape = a.shape().to_vec();
-        let values = a.as_array().iter().map(|&v| v as f32).collect();
+        let mut values = with_room(a.len());
+        values.extend(a.as_array().iter().map(|&v| v as f32));
         (values, shape)
     };
     if shape.len() != ndim || shape.last() != Some(&3) {
