@@ -532,6 +532,14 @@ fn padded(mut positions: Vec<f32>) -> Vec<f32> {
 
 /// The first non-finite value of a flat `(T, N, 3)` buffer, as an error.
 fn check_finite(field: &'static str, flat: &[f32], per_frame: usize) -> Result<(), MotionError> {
+    // A branch-free pass over blocks (it vectorises) before the search for
+    // the first bad value, which only runs when there is one.
+    let all_finite = flat
+        .chunks(4096)
+        .all(|block| block.iter().fold(true, |ok, x| ok & x.is_finite()));
+    if all_finite {
+        return Ok(());
+    }
     match flat.iter().position(|x| !x.is_finite()) {
         None => Ok(()),
         Some(i) => {

@@ -166,12 +166,53 @@ impl MotionInput {
                 motion.with_joints(Joints::new(joints.values, joint_frames, self.joint_names)?)?;
         }
         if let Some(parts) = self.parts {
-            let segmentation =
-                Segmentation::from_labels(&parts, motion.faces(), motion.vertex_count())?;
+            let segmentation = segmentation_for(&self.faces, &parts, motion.vertex_count())?;
             motion = motion.with_segmentation(segmentation)?;
         }
         Ok(motion)
     }
+}
+
+/// The segmentation of the most recent (faces, parts, vertex count).
+///
+/// A training loop scores many sequences of one mesh, and building the
+/// segmentation's topology (every part's boundary loops) costs milliseconds
+/// per call: a fifth of a 200-frame evaluation. The segmentation is a pure
+/// function of its inputs, so reusing it changes no number; the inputs are
+/// compared in full (no hash), so a different mesh is never mistaken for it.
+struct CachedSegmentation {
+    faces: std::sync::Arc<Vec<Face>>,
+    parts: std::sync::Arc<Vec<i64>>,
+    vertex_count: usize,
+    segmentation: std::sync::Arc<Segmentation>,
+}
+
+static LAST_SEGMENTATION: std::sync::Mutex<Option<CachedSegmentation>> =
+    std::sync::Mutex::new(None);
+
+fn segmentation_for(
+    faces: &std::sync::Arc<Vec<Face>>,
+    parts: &std::sync::Arc<Vec<i64>>,
+    vertex_count: usize,
+) -> Result<std::sync::Arc<Segmentation>, humos_core::segmentation::SegmentationError> {
+    if let Ok(last) = LAST_SEGMENTATION.lock()
+        && let Some(cached) = last.as_ref()
+        && cached.vertex_count == vertex_count
+        && cached.faces == *faces
+        && cached.parts == *parts
+    {
+        return Ok(cached.segmentation.clone());
+    }
+    let segmentation = std::sync::Arc::new(Segmentation::from_labels(parts, faces, vertex_count)?);
+    if let Ok(mut last) = LAST_SEGMENTATION.lock() {
+        *last = Some(CachedSegmentation {
+            faces: faces.clone(),
+            parts: parts.clone(),
+            vertex_count,
+            segmentation: segmentation.clone(),
+        });
+    }
+    Ok(segmentation)
 }
 
 /// Reads `joints` `(T, J, 3)` and `joint_names` (J strings).
