@@ -130,3 +130,19 @@ def test_batch_errors_name_the_sequence(bounce):
         humos.evaluate_batch([m.vertices, bad], m.faces, parts=m.parts)
     with pytest.raises(humos.InputError, match="sequence 0: vertices: expected shape"):
         humos.evaluate_batch([m.vertices[0]], m.faces, parts=m.parts)
+
+
+def test_a_new_segmentation_on_the_same_faces_is_not_served_from_the_cache():
+    # The binding reuses the last mesh's segmentation; a change of labels on
+    # the same faces must give the new parts' volumes, and going back the old.
+    v, f, torso = cube(frames=3)
+    head = np.zeros_like(torso)
+    halves = torso.copy()
+    halves[:6] = 0  # bottom, top and y = 0 faces: head; the rest torso
+    for labels, head_m3 in [(torso, 0.0), (head, 1.0), (halves, None), (torso, 0.0)]:
+        volumes = humos.evaluate(v, f, fps=20, parts=labels, protocol="exact").part_volumes_m3
+        if head_m3 is None:
+            assert 0.0 < volumes[0] < 1.0 and 0.0 < volumes[9] < 1.0
+        else:
+            assert volumes[0] == pytest.approx(head_m3, abs=1e-9)
+            assert volumes[9] == pytest.approx(1.0 - head_m3, abs=1e-9)
