@@ -157,17 +157,15 @@ impl Evaluator {
         }
         let series = self.series(&passes, inputs.origin, motion.fps(), foot_steps);
         let stats = self.stats(&series, motion.fps());
-        Ok(SequenceResult {
-            frames,
-            fps: motion.fps(),
+        Ok(sequence_result(
+            &motion,
             source_fps,
-            metrics: stats.metrics(),
             stats,
             series,
-            part_volumes_m3: *mass.part_volumes_m3(),
-            segmentation: segmentation.source(),
+            &mass,
+            segmentation,
             warnings,
-        })
+        ))
     }
 
     /// The pressure samples of `motion`: the user's, or drawn on frame 0.
@@ -285,6 +283,30 @@ impl Evaluator {
 }
 
 /// The warnings a segmentation gives: empty parts, unassigned faces.
+/// The result of one evaluated sequence, flat ground or scene: `motion` is
+/// the evaluated (resampled) motion, `source_fps` the rate it came at.
+fn sequence_result(
+    motion: &Motion,
+    source_fps: f64,
+    stats: SequenceStats,
+    series: FrameSeries,
+    mass: &MassModel,
+    segmentation: &crate::Segmentation,
+    warnings: Vec<Warning>,
+) -> SequenceResult {
+    SequenceResult {
+        frames: motion.frame_count(),
+        fps: motion.fps(),
+        source_fps,
+        metrics: stats.metrics(),
+        stats,
+        series,
+        part_volumes_m3: *mass.part_volumes_m3(),
+        segmentation: segmentation.source(),
+        warnings,
+    }
+}
+
 fn segmentation_warnings(segmentation: &crate::Segmentation) -> Vec<Warning> {
     let mut warnings = Vec::new();
     let empty = segmentation.empty_parts();

@@ -21,7 +21,7 @@ use glam::{DVec2, DVec3};
 use rayon::prelude::*;
 
 use super::frame::FrameInputs;
-use super::{Evaluator, segmentation_warnings};
+use super::{Evaluator, segmentation_warnings, sequence_result};
 use crate::error::Error;
 use crate::ground::{Ground, GroundHeight, SupportPlane};
 use crate::hull::ConvexHull2;
@@ -315,17 +315,15 @@ impl Evaluator {
             support_planes: planes,
         };
         let stats = self.stats_with_residuals(&series, motion.fps(), &residuals);
-        Ok(SequenceResult {
-            frames,
-            fps: motion.fps(),
+        Ok(sequence_result(
+            motion,
             source_fps,
-            metrics: stats.metrics(),
             stats,
             series,
-            part_volumes_m3: *mass.part_volumes_m3(),
-            segmentation: segmentation.source(),
+            mass,
+            segmentation,
             warnings,
-        })
+        ))
     }
 }
 
