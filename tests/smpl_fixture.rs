@@ -408,13 +408,23 @@ pub fn write_model_with(
         let (vu, ju) = (v as usize, j as usize);
         match layout.sparse {
             None => put_f64(&mut npz, "J_regressor", &[j, v], &model.j_regressor)?,
-            Some(Sparse::CsrWithFormat) => {
+            Some(sparse) => {
+                // CSR walks rows (joints) then columns; CSC columns then rows.
+                let (outer, inner) = match sparse {
+                    Sparse::CsrWithFormat => (ju, vu),
+                    Sparse::CscInferred => (vu, ju),
+                };
+                let at = |o: usize, i: usize| match sparse {
+                    Sparse::CsrWithFormat => model.j_regressor[o * vu + i],
+                    Sparse::CscInferred => model.j_regressor[i * vu + o],
+                };
                 let (mut data, mut indices, mut indptr) = (Vec::new(), Vec::new(), vec![0i64]);
-                for row in model.j_regressor.chunks_exact(vu) {
-                    for (c, &x) in row.iter().enumerate() {
+                for o in 0..outer {
+                    for i in 0..inner {
+                        let x = at(o, i);
                         if x != 0.0 {
                             data.push(x);
-                            indices.push(c as i64);
+                            indices.push(i as i64);
                         }
                     }
                     indptr.push(data.len() as i64);
@@ -433,34 +443,9 @@ pub fn write_model_with(
                     &indptr,
                 )?;
                 put_i64(&mut npz, "J_regressor_shape", &[2], &[j as i64, v as i64])?;
-                put_string(&mut npz, "J_regressor_format", "csr", true)?;
-            }
-            Some(Sparse::CscInferred) => {
-                let (mut data, mut indices, mut indptr) = (Vec::new(), Vec::new(), vec![0i64]);
-                for c in 0..vu {
-                    for r in 0..ju {
-                        let x = model.j_regressor[r * vu + c];
-                        if x != 0.0 {
-                            data.push(x);
-                            indices.push(r as i64);
-                        }
-                    }
-                    indptr.push(data.len() as i64);
+                if matches!(sparse, Sparse::CsrWithFormat) {
+                    put_string(&mut npz, "J_regressor_format", "csr", true)?;
                 }
-                put_f64(&mut npz, "J_regressor_data", &[data.len() as u64], &data)?;
-                put_i64(
-                    &mut npz,
-                    "J_regressor_indices",
-                    &[indices.len() as u64],
-                    &indices,
-                )?;
-                put_i64(
-                    &mut npz,
-                    "J_regressor_indptr",
-                    &[indptr.len() as u64],
-                    &indptr,
-                )?;
-                put_i64(&mut npz, "J_regressor_shape", &[2], &[j as i64, v as i64])?;
             }
         }
     }
