@@ -155,7 +155,7 @@ impl Evaluator {
         if foot_steps.is_none() {
             warnings.push(Warning::NoFootPoints);
         }
-        let series = self.series(&passes, inputs.origin, motion.fps(), foot_steps);
+        let series = self.series(passes, inputs.origin, motion.fps(), foot_steps);
         let stats = self.stats(&series, motion.fps());
         Ok(sequence_result(
             &motion,
@@ -194,10 +194,10 @@ impl Evaluator {
         ))
     }
 
-    /// CoM, ZMP, CoP and hull distances from the per-frame passes.
+    /// CoM, ZMP, CoP and hull distances from the per-frame passes (consumed).
     fn series(
         &self,
-        passes: &[FramePass],
+        passes: Vec<FramePass>,
         origin: DVec3,
         fps: f64,
         foot_steps: Option<Vec<[FootStep; 4]>>,
@@ -246,10 +246,11 @@ impl Evaluator {
             zmp_m: zmp,
             cop_m,
             cop_from_pressure: passes.iter().map(|f| f.cop.is_some()).collect(),
-            hulls: passes.iter().map(|f| f.hull.clone()).collect(),
-            hull_distance,
             zmin_m: passes.iter().map(|f| f.zmin_m).collect(),
             contact_vertices: passes.iter().map(|f| f.contact_vertices).collect(),
+            // The hulls move into the series (no copy of every polygon).
+            hulls: passes.into_iter().map(|f| f.hull).collect(),
+            hull_distance,
             foot_steps: foot_steps.unwrap_or_default(),
             support_planes: Vec::new(),
         }
